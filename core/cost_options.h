@@ -1,0 +1,58 @@
+#pragma once
+// Weights of the cost function (Eq. 16-18, Table 1).
+
+#include <string>
+
+#include "core/check.h"
+
+namespace vantage {
+
+struct CostOptions {
+  double distance_weight_per_m = 1000;        // w_d (Table 1)
+  double turn_weight_per_rad = 30000;         // w_theta (Table 1)
+  double obstacle_below_weight_min = 5000;    // f(t) (Table 1)
+  double obstacle_below_weight_max = 6000;
+  double start_distance_weight_min_per_m = 5000;  // d_start(t) (Table 1)
+  double start_distance_weight_max_per_m = 12000;
+  double altitude_weight_min_per_m = 300;     // z(t) (Table 1)
+  double altitude_weight_max_per_m = 4000;
+  double ramp_start_fraction = 0.8;           // Eq. (18): w = w_min at this share of t_max
+
+  void validate() const {
+    requireNonNegative("cost.distance_weight_per_m", distance_weight_per_m);
+    requireNonNegative("cost.turn_weight_per_rad", turn_weight_per_rad);
+    checkPair("cost.obstacle_below_weight", obstacle_below_weight_min, obstacle_below_weight_max, "");
+    checkPair("cost.start_distance_weight", start_distance_weight_min_per_m,
+              start_distance_weight_max_per_m, "_per_m");
+    checkPair("cost.altitude_weight", altitude_weight_min_per_m, altitude_weight_max_per_m, "_per_m");
+    requireOpenRange("cost.ramp_start_fraction", ramp_start_fraction, 0.0, 1.0);
+  }
+
+  template <class V>
+  void fields(V& v) {
+    v("distance_weight_per_m", distance_weight_per_m, "w_d, cost per metre of path (Table 1)");
+    v("turn_weight_per_rad", turn_weight_per_rad,
+      "w_theta, cost per radian of the largest change of direction (Table 1)");
+    v("obstacle_below_weight_min", obstacle_below_weight_min,
+      "f(t): cost when occupied non-ground voxels lie below the candidate, w_min (Table 1)");
+    v("obstacle_below_weight_max", obstacle_below_weight_max, "f(t), w_max");
+    v("start_distance_weight_min_per_m", start_distance_weight_min_per_m,
+      "d_start(t): cost per metre from the start, w_min (Table 1)");
+    v("start_distance_weight_max_per_m", start_distance_weight_max_per_m, "d_start(t), w_max");
+    v("altitude_weight_min_per_m", altitude_weight_min_per_m,
+      "z(t): cost per metre of altitude, w_min (Table 1)");
+    v("altitude_weight_max_per_m", altitude_weight_max_per_m, "z(t), w_max");
+    v("ramp_start_fraction", ramp_start_fraction,
+      "Eq. (18): dynamic weights go from w_min at this share of t_max to w_max at t_max");
+  }
+
+ private:
+  static void checkPair(const std::string& name, double lo, double hi, const std::string& unit) {
+    requireNonNegative(name + "_min" + unit, lo);
+    requireNonNegative(name + "_max" + unit, hi);
+    if (!(lo <= hi))
+      failOption(name + "_min" + unit, lo, "must be <= " + name + "_max" + unit + " (" + formatValue(hi) + ")");
+  }
+};
+
+}  // namespace vantage

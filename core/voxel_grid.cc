@@ -1,0 +1,132 @@
+#include "core/voxel_grid.h"
+
+#include <limits>
+
+#include "core/error.h"
+
+namespace vantage {
+
+VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options)
+    : box_(box), options_(options), voxel_size_m_(options.voxel_size_m), origin_(box.min_m) {
+  if (!box.min_m.allFinite() || !box.max_m.allFinite())
+    throw InputError("map box must be finite, got " + formatValue(box.min_m) + " .. " +
+                     formatValue(box.max_m));
+  if (!(voxel_size_m_ > 0)) throw InputError("map voxel size must be > 0");
+  const Eigen::Vector3d size = box.size();
+  for (int a = 0; a < 3; ++a) {
+    if (!(size[a] >= voxel_size_m_)) {
+      const char* axis = a == 0 ? "x" : a == 1 ? "y" : "z";
+      throw InputError(std::string("map box is ") + formatValue(size[a]) + " m along " + axis +
+                       ": it must be at least one voxel (" + formatValue(voxel_size_m_) + " m)");
+    }
+  }
+  const double max_cells = 2.0e9;
+  const Eigen::Vector3d cells = (size / voxel_size_m_).array().ceil();
+  if (cells.prod() > max_cells)
+    throw InputError("map box " + formatValue(size) + " m at " + formatValue(voxel_size_m_) +
+                     " m voxels has " + formatValue(cells.prod()) + " voxels: at most 2e9");
+  // A box edge that is a whole number of voxels (within rounding) gets exactly that many.
+  auto count = [&](int a) {
+    const double q = size[a] / voxel_size_m_;
+    const double r = std::round(q);
+    return static_cast<int>(std::abs(q - r) < 1e-6 ? r : std::ceil(q));
+  };
+  nx_ = count(0);
+  ny_ = count(1);
+  nz_ = count(2);
+  max_views_ = options.max_views_per_voxel;
+  ground_layer_ = static_cast<int>(std::floor((0.0 - origin_.z()) / voxel_size_m_));
+  threshold_log_odds_ = logit(options.occupancy_threshold);
+  const std::int64_t n = size();
+  log_odds_.assign(n, 0.0f);
+  state_.assign(n, static_cast<std::uint8_t>(VoxelState::Unknown));
+  surface_slot_.assign(n, -1);
+}
+
+Eigen::Matrix3d VoxelGrid::covariance(std::int32_t s) const {
+  const double* c = &covariance_[6 * static_cast<std::size_t>(s)];
+  Eigen::Matrix3d m;
+  m << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+  return m;
+}
+
+void VoxelGrid::setLogOdds(std::int64_t i, float l) {
+  log_odds_[i] = l;
+  state_[i] = static_cast<std::uint8_t>(l > threshold_log_odds_ ? VoxelState::Occupied
+                                                                : VoxelState::Free);
+}
+
+std::int32_t VoxelGrid::ensureSlot(std::int64_t i) {
+  if (surface_slot_[i] >= 0) return surface_slot_[i];
+  const auto s = static_cast<std::int32_t>(slot_voxel_.size());
+  surface_slot_[i] = s;
+  slot_voxel_.push_back(i);
+  const double v = options_.sigma_max_sq_m2;
+  covariance_.insert(covariance_.end(), {v, 0.0, 0.0, v, 0.0, v});
+  num_views_.push_back(0);
+  views_.resize(views_.size() + max_views_, Eigen::Vector3f::Zero());
+  surface_point_.push_back(center(i).cast<float>());
+  return s;
+}
+
+void VoxelGrid::setCovariance(std::int32_t s, const Eigen::Matrix3d& c) {
+  double* d = &covariance_[6 * static_cast<std::size_t>(s)];
+  d[0] = c(0, 0);
+  d[1] = 0.5 * (c(0, 1) + c(1, 0));
+  d[2] = 0.5 * (c(0, 2) + c(2, 0));
+  d[3] = c(1, 1);
+  d[4] = 0.5 * (c(1, 2) + c(2, 1));
+  d[5] = c(2, 2);
+}
+
+bool VoxelGrid::addView(std::int32_t s, const Eigen::Vector3f& c) {
+  const int n = num_views_[s];
+  if (n >= max_views_) return false;
+  views_[static_cast<std::size_t>(s) * max_views_ + n] = c;
+  num_views_[s] = static_cast<std::uint8_t>(n + 1);
+  return true;
+}
+
+void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> state,
+                        std::vector<std::int64_t> slot_voxel, std::vector<double> covariance,
+                        std::vector<std::uint8_t> num_views, std::vector<Eigen::Vector3f> views,
+                        std::vector<Eigen::Vector3f> surface_points) {
+  const std::int64_t n = size();
+  const std::size_t slots = slot_voxel.size();
+  if (static_cast<std::int64_t>(log_odds.size()) != n || static_cast<std::int64_t>(state.size()) != n)
+    throw InputError("map data has " + std::to_string(log_odds.size()) + " voxels, expected " +
+                     std::to_string(n));
+  if (covariance.size() != 6 * slots || num_views.size() != slots ||
+      views.size() != slots * static_cast<std::size_t>(max_views_) || surface_points.size() != slots)
+    throw InputError("map surface data is inconsistent with its " + std::to_string(slots) +
+                     " surface voxels");
+  std::vector<std::int32_t> slot_of(n, -1);
+  for (std::size_t s = 0; s < slots; ++s) {
+    if (slot_voxel[s] < 0 || slot_voxel[s] >= n || slot_of[slot_voxel[s]] >= 0)
+      throw InputError("map surface voxel " + std::to_string(s) + " has an invalid index");
+    if (num_views[s] > max_views_)
+      throw InputError("map surface voxel " + std::to_string(s) + " stores too many views");
+    slot_of[slot_voxel[s]] = static_cast<std::int32_t>(s);
+  }
+  for (std::int64_t i = 0; i < n; ++i)
+    if (state[i] > static_cast<std::uint8_t>(VoxelState::Occupied))
+      throw InputError("map voxel " + std::to_string(i) + " has an invalid state");
+  log_odds_ = std::move(log_odds);
+  state_ = std::move(state);
+  surface_slot_ = std::move(slot_of);
+  slot_voxel_ = std::move(slot_voxel);
+  covariance_ = std::move(covariance);
+  num_views_ = std::move(num_views);
+  views_ = std::move(views);
+  surface_point_ = std::move(surface_points);
+}
+
+bool VoxelGrid::operator==(const VoxelGrid& o) const {
+  return nx_ == o.nx_ && ny_ == o.ny_ && nz_ == o.nz_ && origin_ == o.origin_ &&
+         voxel_size_m_ == o.voxel_size_m_ && max_views_ == o.max_views_ &&
+         log_odds_ == o.log_odds_ && state_ == o.state_ && surface_slot_ == o.surface_slot_ &&
+         slot_voxel_ == o.slot_voxel_ && covariance_ == o.covariance_ &&
+         num_views_ == o.num_views_ && views_ == o.views_ && surface_point_ == o.surface_point_;
+}
+
+}  // namespace vantage

@@ -1,0 +1,168 @@
+#pragma once
+// The dense voxel map over the exploration box (MODEL.md section 2).
+//
+// Plain arrays indexed by one integer i = x + nx * (y + ny * z). Every voxel has an occupancy
+// log-odds and a state; voxels that have ever been occupied own a "surface slot" holding the
+// 3x3 covariance of the surface point and up to K stored view centres. Surface data lives in
+// dense arrays indexed by slot, so memory scales with the surface, not the volume.
+// OctoMap is the map of record for files (core/octomap_convert.h); this grid is what the hot
+// loops read.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/box.h"
+#include "core/check.h"
+
+namespace vantage {
+
+enum class VoxelState : std::uint8_t { Unknown = 0, Free = 1, Occupied = 2 };
+
+struct MapOptions {
+  double voxel_size_m = 0.5;        // s (paper 3.6)
+  double prob_hit = 0.7;            // OctoMap sensor model
+  double prob_miss = 0.4;
+  double clamp_min = 0.12;
+  double clamp_max = 0.97;
+  double occupancy_threshold = 0.5;
+  int max_views_per_voxel = 10;     // K (paper 3.5)
+  double sigma_max_sq_m2 = 1e7;     // variance of an unknown voxel (paper 4.2)
+
+  void validate() const {
+    requirePositive("map.voxel_size_m", voxel_size_m);
+    requireOpenRange("map.prob_hit", prob_hit, 0.5, 1.0);
+    requireOpenRange("map.prob_miss", prob_miss, 0.0, 0.5);
+    requireOpenRange("map.clamp_min", clamp_min, 0.0, 1.0);
+    requireOpenRange("map.clamp_max", clamp_max, 0.0, 1.0);
+    if (!(clamp_min < clamp_max))
+      failOption("map.clamp_min", clamp_min, "must be < map.clamp_max (" + formatValue(clamp_max) + ")");
+    requireOpenRange("map.occupancy_threshold", occupancy_threshold, 0.0, 1.0);
+    requireRange("map.max_views_per_voxel", max_views_per_voxel, 1, 255);
+    requirePositive("map.sigma_max_sq_m2", sigma_max_sq_m2);
+  }
+
+  template <class V>
+  void fields(V& v) {
+    v("voxel_size_m", voxel_size_m, "voxel edge s (paper 3.6)");
+    v("prob_hit", prob_hit, "OctoMap sensor model: hit probability");
+    v("prob_miss", prob_miss, "OctoMap sensor model: miss probability");
+    v("clamp_min", clamp_min, "OctoMap clamping, lower");
+    v("clamp_max", clamp_max, "OctoMap clamping, upper");
+    v("occupancy_threshold", occupancy_threshold, "occupied above this probability");
+    v("max_views_per_voxel", max_views_per_voxel, "K, stored view centres per surface voxel");
+    v("sigma_max_sq_m2", sigma_max_sq_m2, "variance of an unknown voxel (paper 4.2)");
+  }
+};
+
+inline float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+class VoxelGrid {
+ public:
+  // Throws InputError when the box is not finite, inverted, or smaller than one voxel on an axis.
+  VoxelGrid(const Box& box, const MapOptions& options);
+
+  const Box& box() const { return box_; }
+  const MapOptions& options() const { return options_; }
+  double voxelSize() const { return voxel_size_m_; }
+  Eigen::Vector3i dims() const { return {nx_, ny_, nz_}; }
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  int nz() const { return nz_; }
+  std::int64_t size() const { return static_cast<std::int64_t>(nx_) * ny_ * nz_; }
+  // World position of the grid's minimum corner (= box min).
+  const Eigen::Vector3d& origin() const { return origin_; }
+
+  std::int64_t index(int ix, int iy, int iz) const {
+    return ix + static_cast<std::int64_t>(nx_) * (iy + static_cast<std::int64_t>(ny_) * iz);
+  }
+  Eigen::Vector3i key(std::int64_t i) const {
+    const int ix = static_cast<int>(i % nx_);
+    const std::int64_t r = i / nx_;
+    return {ix, static_cast<int>(r % ny_), static_cast<int>(r / ny_)};
+  }
+  bool inside(const Eigen::Vector3i& k) const {
+    return k.x() >= 0 && k.y() >= 0 && k.z() >= 0 && k.x() < nx_ && k.y() < ny_ && k.z() < nz_;
+  }
+  // Key of the voxel containing p (may be outside the grid: check inside()).
+  Eigen::Vector3i keyOf(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = (p - origin_) / voxel_size_m_;
+    return {static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
+            static_cast<int>(std::floor(q.z()))};
+  }
+  Eigen::Vector3d center(const Eigen::Vector3i& k) const {
+    return origin_ + (k.cast<double>().array() + 0.5).matrix() * voxel_size_m_;
+  }
+  Eigen::Vector3d center(std::int64_t i) const { return center(key(i)); }
+
+  VoxelState state(std::int64_t i) const { return static_cast<VoxelState>(state_[i]); }
+  float logOdds(std::int64_t i) const { return log_odds_[i]; }
+  // Ground voxels: the layer whose cubes contain z = 0 (the ground is a surface; MODEL 2).
+  bool isGround(std::int64_t i) const { return key(i).z() == ground_layer_; }
+  int groundLayer() const { return ground_layer_; }
+
+  // Surface data (voxels ever occupied). slot(i) < 0 when the voxel has none.
+  std::int32_t slot(std::int64_t i) const { return surface_slot_[i]; }
+  std::int32_t numSlots() const { return static_cast<std::int32_t>(slot_voxel_.size()); }
+  std::int64_t slotVoxel(std::int32_t s) const { return slot_voxel_[s]; }
+  int maxViews() const { return max_views_; }
+  int numViews(std::int32_t s) const { return num_views_[s]; }
+  const Eigen::Vector3f& view(std::int32_t s, int k) const { return views_[s * max_views_ + k]; }
+  // Covariance of the surface point, upper triangle xx, xy, xz, yy, yz, zz (m^2, double).
+  Eigen::Matrix3d covariance(std::int32_t s) const;
+  const Eigen::Vector3f& surfacePoint(std::int32_t s) const { return surface_point_[s]; }
+
+  // --- mutation (used by the map update; kept small and explicit) ---
+  void setLogOdds(std::int64_t i, float l);  // updates state from the threshold
+  std::int32_t ensureSlot(std::int64_t i);    // creates a slot (covariance sigma_max^2 I)
+  void setCovariance(std::int32_t s, const Eigen::Matrix3d& c);
+  void setSurfacePoint(std::int32_t s, const Eigen::Vector3f& p) { surface_point_[s] = p; }
+  // Appends a view centre if fewer than K are stored; returns false when full.
+  bool addView(std::int32_t s, const Eigen::Vector3f& c);
+
+  // Raw arrays for hot loops and serialisation.
+  const std::vector<float>& logOddsArray() const { return log_odds_; }
+  const std::vector<std::uint8_t>& stateArray() const { return state_; }
+  const std::vector<std::int32_t>& slotArray() const { return surface_slot_; }
+  const std::vector<double>& covarianceArray() const { return covariance_; }  // 6 per slot
+  const std::vector<Eigen::Vector3f>& viewArray() const { return views_; }    // K per slot
+  const std::vector<std::uint8_t>& numViewsArray() const { return num_views_; }
+  const std::vector<Eigen::Vector3f>& surfacePointArray() const { return surface_point_; }
+  const std::vector<std::int64_t>& slotVoxelArray() const { return slot_voxel_; }
+
+  float occupiedThresholdLogOdds() const { return threshold_log_odds_; }
+
+  // Restores the whole state from raw arrays (serialisation); sizes are checked, InputError.
+  void restore(std::vector<float> log_odds, std::vector<std::uint8_t> state,
+               std::vector<std::int64_t> slot_voxel, std::vector<double> covariance,
+               std::vector<std::uint8_t> num_views, std::vector<Eigen::Vector3f> views,
+               std::vector<Eigen::Vector3f> surface_points);
+
+  bool operator==(const VoxelGrid& o) const;
+
+ private:
+  Box box_;
+  MapOptions options_;
+  double voxel_size_m_;
+  Eigen::Vector3d origin_;
+  int nx_, ny_, nz_;
+  int max_views_;
+  int ground_layer_;
+  float threshold_log_odds_;
+
+  std::vector<float> log_odds_;
+  std::vector<std::uint8_t> state_;
+  std::vector<std::int32_t> surface_slot_;
+
+  std::vector<std::int64_t> slot_voxel_;
+  std::vector<double> covariance_;
+  std::vector<std::uint8_t> num_views_;
+  std::vector<Eigen::Vector3f> views_;
+  std::vector<Eigen::Vector3f> surface_point_;
+};
+
+}  // namespace vantage

@@ -1,0 +1,64 @@
+#pragma once
+// Options of the hull, the candidate sampler and the path planner (MODEL.md section 7).
+
+#include <string>
+
+#include "core/check.h"
+
+namespace vantage::geometry {
+
+struct HullOptions {
+  double offset_m = 5.0;  // distance of the hull from the non-free voxels (paper 4.1)
+  double alpha_m = 2.0;   // alpha_wrap_3 alpha; larger alphas cut closer than the offset
+
+  void validate() const {
+    requirePositive("hull.offset_m", offset_m);
+    requirePositive("hull.alpha_m", alpha_m);
+  }
+  template <class V>
+  void fields(V& v) {
+    v("offset_m", offset_m, "hull distance from the non-free voxels (paper 4.1)");
+    v("alpha_m", alpha_m, "alpha of CGAL alpha_wrap_3 (larger alphas cut corners)");
+  }
+};
+
+struct CandidateOptions {
+  int count = 100;               // N_c (paper 4.1)
+  int max_resample_rounds = 10;  // bounded resampling of rejected samples
+  double clearance_m = 1.0;      // to occupied and unknown voxels (MODEL 7)
+
+  void validate() const {
+    requireRange("candidates.count", count, 1, 100000);
+    requireRange("candidates.max_resample_rounds", max_resample_rounds, 0, 1000);
+    requireNonNegative("candidates.clearance_m", clearance_m);
+  }
+  template <class V>
+  void fields(V& v) {
+    v("count", count, "N_c, candidate viewpoints per decision (paper 4.1)");
+    v("max_resample_rounds", max_resample_rounds, "rounds of resampling rejected candidates");
+    v("clearance_m", clearance_m, "minimum distance to occupied and unknown voxels");
+  }
+};
+
+struct PathOptions {
+  std::string planner = "rrt_connect";  // rrt_connect | rrt_star
+  double time_budget_s = 0.05;           // OMPL time per query
+  bool simplify = true;                  // OMPL path simplification
+  double check_step_m = 0.0;             // clearance checks along segments; 0 = voxel_size/2
+
+  void validate() const {
+    if (planner != "rrt_connect" && planner != "rrt_star")
+      failOption("paths.planner", planner, "must be one of rrt_connect, rrt_star");
+    requirePositive("paths.time_budget_s", time_budget_s);
+    requireNonNegative("paths.check_step_m", check_step_m);
+  }
+  template <class V>
+  void fields(V& v) {
+    v("planner", planner, "OMPL planner when the straight segment is blocked: rrt_connect, rrt_star");
+    v("time_budget_s", time_budget_s, "OMPL time budget per path query");
+    v("simplify", simplify, "simplify OMPL paths");
+    v("check_step_m", check_step_m, "clearance check spacing along a segment; 0 = voxel_size_m/2");
+  }
+};
+
+}  // namespace vantage::geometry

@@ -1,0 +1,85 @@
+#pragma once
+// Mission settings: the box, the start, time, the flight area and the run's seed.
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/box.h"
+#include "core/check.h"
+
+namespace vantage::mission {
+
+struct MissionOptions {
+  Box box{Eigen::Vector3d(-14.5, -16.0, 0.0), Eigen::Vector3d(14.5, 16.0, 25.0)};  // paper 4.1 size
+  Eigen::Vector3d start_m{0.0, -23.0, 0.0};  // ground point outside the box
+  double time_limit_s = 1200.0;
+  int max_views = 40;                     // viewpoint budget (paper 4.1)
+  double cruise_speed_mps = 1.0;          // v (MODEL 1, Decision)
+  double hover_per_view_s = 0.0;          // added to the mission clock at each viewpoint
+  double takeoff_altitude_m = 0.0;        // 0: climb to the first candidate's height
+  bool return_guarantee = true;           // MODEL 6 Decision: drop candidates that break t_max
+  bool time_cost = true;                  // the time-dependent cost T(t)[...] of Eq. (17)
+  double reserve_s = 30.0;                // t_reserve in t_critical = t_max - t_return - t_reserve
+  double landing_tolerance_m = 1.0;       // land when this close to the start
+  double min_altitude_m = 2.0;            // flight floor (take-off and landing excepted)
+  double max_altitude_m = 120.0;          // flight ceiling
+  std::uint64_t seed = 1;                 // makes every run repeatable
+
+  void validate() const {
+    box.validate("mission.box");
+    requireFinite("mission.start_m", start_m);
+    requirePositive("mission.time_limit_s", time_limit_s);
+    requireRange("mission.max_views", max_views, 1, 100000);
+    requirePositive("mission.cruise_speed_mps", cruise_speed_mps);
+    requireNonNegative("mission.hover_per_view_s", hover_per_view_s);
+    requireNonNegative("mission.takeoff_altitude_m", takeoff_altitude_m);
+    requireNonNegative("mission.reserve_s", reserve_s);
+    requirePositive("mission.landing_tolerance_m", landing_tolerance_m);
+    requireNonNegative("mission.min_altitude_m", min_altitude_m);
+    requirePositive("mission.max_altitude_m", max_altitude_m);
+    if (!(max_altitude_m > min_altitude_m))
+      failOption("mission.max_altitude_m", max_altitude_m,
+                 "must be > mission.min_altitude_m (" + formatValue(min_altitude_m) + ")");
+  }
+  template <class V>
+  void fields(V& v) {
+    v("box_min_m", box.min_m, "exploration box, minimum corner [x, y, z] (local ENU)");
+    v("box_max_m", box.max_m, "exploration box, maximum corner [x, y, z]");
+    v("start_m", start_m, "start and landing point [x, y, z] on the ground");
+    v("time_limit_s", time_limit_s, "t_max: the vehicle must be home by then");
+    v("max_views", max_views, "viewpoint budget");
+    v("cruise_speed_mps", cruise_speed_mps, "v, cruise speed (also climb and descent)");
+    v("hover_per_view_s", hover_per_view_s, "hover time added at each viewpoint");
+    v("takeoff_altitude_m", takeoff_altitude_m, "vertical take-off height; 0 = first view's height");
+    v("return_guarantee", return_guarantee, "drop candidates from which home is out of time");
+    v("time_cost", time_cost, "time-dependent cost of Eq. (17) after t_critical");
+    v("reserve_s", reserve_s, "t_reserve kept on top of the return time");
+    v("landing_tolerance_m", landing_tolerance_m, "land when this close to the start");
+    v("min_altitude_m", min_altitude_m, "minimum flight altitude (take-off and landing excepted)");
+    v("max_altitude_m", max_altitude_m, "maximum flight altitude");
+    v("seed", seed, "random seed: the same seed repeats the same run");
+  }
+};
+
+// The geodetic origin of the local ENU frame (the home point, WGS84).
+struct HomeOptions {
+  double latitude_deg = 50.7260;    // example: a field near Bonn
+  double longitude_deg = 7.0863;
+  double altitude_amsl_m = 60.0;
+
+  void validate() const {
+    requireRange("home.latitude_deg", latitude_deg, -90.0, 90.0);
+    requireRange("home.longitude_deg", longitude_deg, -180.0, 180.0);
+    requireRange("home.altitude_amsl_m", altitude_amsl_m, -500.0, 9000.0);
+  }
+  template <class V>
+  void fields(V& v) {
+    v("latitude_deg", latitude_deg, "home latitude, WGS84");
+    v("longitude_deg", longitude_deg, "home longitude, WGS84");
+    v("altitude_amsl_m", altitude_amsl_m, "home altitude above mean sea level");
+  }
+};
+
+}  // namespace vantage::mission

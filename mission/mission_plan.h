@@ -1,0 +1,40 @@
+#pragma once
+// The result of planning: waypoints in the local ENU frame with predicted timing, ready for the
+// exporters in io/. Home (the start) is the origin of the geodetic frame.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mission/mission_options.h"
+
+namespace vantage::mission {
+
+enum class WaypointKind { Takeoff, Transit, View, Land };
+
+struct Waypoint {
+  WaypointKind kind = WaypointKind::View;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // local ENU, relative to home
+  double yaw_rad = 0.0;          // ENU yaw of the camera (0 = east, counter-clockwise)
+  double gimbal_pitch_rad = 0.0; // below horizontal positive
+  double eta_s = 0.0;            // predicted mission time on arrival
+  double distance_m = 0.0;       // distance flown on arrival
+  double time_home_s = 0.0;      // time to fly home and land from here
+  double margin_s = 0.0;         // time_limit - (eta + time_home)
+  bool after_critical = false;   // eta >= t_critical
+  bool trigger_camera = false;   // take images at this waypoint
+};
+
+struct MissionPlan {
+  HomeOptions home;                 // geodetic origin (home = local (start.x, start.y, 0))
+  Eigen::Vector3d start_m = Eigen::Vector3d::Zero();  // local position of home
+  double time_limit_s = 0.0;
+  double cruise_speed_mps = 1.0;
+  double t_critical_s = 0.0;        // the first decision time at which T(t) became 1 (or limit)
+  std::vector<Eigen::Vector2d> geofence_m;  // local polygon; empty = the box's footprint
+  double max_altitude_m = 120.0;
+  std::vector<Waypoint> waypoints;  // take-off first, land last
+};
+
+}  // namespace vantage::mission

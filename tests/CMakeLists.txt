@@ -1,0 +1,27 @@
+find_package(GTest 1.12 REQUIRED)
+include(GoogleTest)
+
+# One test program per folder of the tree; each *_test.cc in tests/<folder>/ joins it.
+function(vantage_test_program name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    VANTAGE_SHARE_DIR="${VANTAGE_SHARE_DIR}"
+    VANTAGE_FORMATS_DIR="${PROJECT_SOURCE_DIR}/../shared/formats"
+    VANTAGE_BINARY="$<TARGET_FILE:vantage>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+vantage_test_program(core_tests core vantage::core)
+vantage_test_program(geometry_tests geometry vantage::geometry)
+vantage_test_program(mission_tests mission vantage::mission)
+vantage_test_program(io_tests io vantage::io nlohmann_json::nlohmann_json yaml-cpp)
+vantage_test_program(cli_tests cli vantage::io nlohmann_json::nlohmann_json)
+if(TARGET cli_tests)
+  add_dependencies(cli_tests vantage)
+endif()
