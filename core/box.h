@@ -18,15 +18,16 @@ struct Box {
   bool contains(const Eigen::Vector3d& p) const {
     return (p.array() >= min_m.array()).all() && (p.array() <= max_m.array()).all();
   }
-  // Throws ConfigError naming `field` when the box is not finite or not strictly ordered.
+  // ConfigError naming `field`_min_m / `field`_max_m when not finite or not strictly ordered.
   void validate(const std::string& field) const {
-    requireFinite(field + ".min_m", min_m);
-    requireFinite(field + ".max_m", max_m);
+    requireFinite(field + "_min_m", min_m);
+    requireFinite(field + "_max_m", max_m);
     for (int a = 0; a < 3; ++a) {
       if (!(max_m[a] > min_m[a])) {
-        const char* axis = a == 0 ? "x" : a == 1 ? "y" : "z";
-        throw ConfigError(field, field + " = " + formatValue(min_m) + " .. " + formatValue(max_m) +
-                                     ": max_m." + axis + " must be > min_m." + axis);
+        const std::string axis = a == 0 ? "x" : a == 1 ? "y" : "z";
+        failOption(field + "_max_m", max_m,
+                   axis + " must be > " + field + "_min_m " + axis + " (" + formatValue(min_m[a]) +
+                       "): the box is inverted or empty");
       }
     }
   }

@@ -12,22 +12,22 @@ VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options)
     throw InputError("map box must be finite, got " + formatValue(box.min_m) + " .. " +
                      formatValue(box.max_m));
   if (!(voxel_size_m_ > 0)) throw InputError("map voxel size must be > 0");
-  const Eigen::Vector3d size = box.size();
+  const Eigen::Vector3d extent = box.size();
   for (int a = 0; a < 3; ++a) {
-    if (!(size[a] >= voxel_size_m_)) {
+    if (!(extent[a] >= voxel_size_m_)) {
       const char* axis = a == 0 ? "x" : a == 1 ? "y" : "z";
-      throw InputError(std::string("map box is ") + formatValue(size[a]) + " m along " + axis +
+      throw InputError(std::string("map box is ") + formatValue(extent[a]) + " m along " + axis +
                        ": it must be at least one voxel (" + formatValue(voxel_size_m_) + " m)");
     }
   }
   const double max_cells = 2.0e9;
-  const Eigen::Vector3d cells = (size / voxel_size_m_).array().ceil();
+  const Eigen::Vector3d cells = (extent / voxel_size_m_).array().ceil();
   if (cells.prod() > max_cells)
-    throw InputError("map box " + formatValue(size) + " m at " + formatValue(voxel_size_m_) +
+    throw InputError("map box " + formatValue(extent) + " m at " + formatValue(voxel_size_m_) +
                      " m voxels has " + formatValue(cells.prod()) + " voxels: at most 2e9");
   // A box edge that is a whole number of voxels (within rounding) gets exactly that many.
   auto count = [&](int a) {
-    const double q = size[a] / voxel_size_m_;
+    const double q = extent[a] / voxel_size_m_;
     const double r = std::round(q);
     return static_cast<int>(std::abs(q - r) < 1e-6 ? r : std::ceil(q));
   };

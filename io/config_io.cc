@@ -1,0 +1,289 @@
+#include "io/config_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+
+namespace vantage::io {
+
+namespace {
+
+// Shortest decimal text that reads back as exactly `v`.
+std::string formatDouble(double v) {
+  char buf[64];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a float in YAML
+  return s;
+}
+
+std::string lineOf(const std::string& name, const YAML::Node& node) {
+  return name + ":" + std::to_string(node.Mark().line + 1) + ": ";
+}
+
+// Reads one YAML value into a field, by the field's C++ type.
+struct FieldReader {
+  const std::string& source;
+  const std::string& path;  // "cost.turn_weight_per_rad"
+  YAML::Node node;
+
+  [[noreturn]] void typeError(const char* expected) const {
+    std::string text;
+    try {
+      text = node.IsScalar() ? "\"" + node.Scalar() + "\"" : node.IsSequence() ? "a list" : "a map";
+    } catch (...) {
+      text = "?";
+    }
+    throw ConfigError(path, lineOf(source, node) + path + " = " + text + ": must be " + expected);
+  }
+  void read(double& out) const {
+    if (!node.IsScalar()) typeError("a number");
+    try {
+      out = node.as<double>();
+    } catch (const YAML::Exception&) {
+      typeError("a number");
+    }
+  }
+  void read(int& out) const {
+    if (!node.IsScalar()) typeError("a whole number");
+    try {
+      out = node.as<int>();
+    } catch (const YAML::Exception&) {
+      typeError("a whole number");
+    }
+  }
+  void read(std::uint64_t& out) const {
+    if (!node.IsScalar() || node.Scalar().find('-') != std::string::npos)
+      typeError("a whole number >= 0");
+    try {
+      out = node.as<std::uint64_t>();
+    } catch (const YAML::Exception&) {
+      typeError("a whole number >= 0");
+    }
+  }
+  void read(bool& out) const {
+    if (!node.IsScalar()) typeError("true or false");
+    try {
+      out = node.as<bool>();
+    } catch (const YAML::Exception&) {
+      typeError("true or false");
+    }
+  }
+  void read(std::string& out) const {
+    if (!node.IsScalar()) typeError("a string");
+    out = node.Scalar();
+  }
+  void read(Eigen::Vector3d& out) const {
+    if (!node.IsSequence() || node.size() != 3) typeError("a list of three numbers [x, y, z]");
+    for (int a = 0; a < 3; ++a) {
+      try {
+        out[a] = node[a].as<double>();
+      } catch (const YAML::Exception&) {
+        typeError("a list of three numbers [x, y, z]");
+      }
+    }
+  }
+};
+
+// Key names of a section, for "unknown key" messages.
+struct KeyLister {
+  std::string keys;
+  template <class T>
+  void operator()(const char* key, T&, const char*) {
+    keys += (keys.empty() ? "" : ", ") + std::string(key);
+  }
+};
+
+struct FieldMatcher {
+  const std::string& key;
+  const std::string& source;
+  const std::string& section;
+  YAML::Node value;  // a handle: yaml-cpp's it->second is a temporary
+  bool found = false;
+  template <class T>
+  void operator()(const char* name, T& field, const char*) {
+    if (found || key != name) return;
+    found = true;
+    const std::string path = section + "." + key;
+    FieldReader{source, path, value}.read(field);
+  }
+};
+
+struct SectionMatcher {
+  const std::string& key;
+  const std::string& source;
+  YAML::Node value;  // a handle: yaml-cpp's it->second is a temporary
+  bool found = false;
+  template <class Options>
+  void operator()(const char* name, Options& options, const char*) {
+    if (found || key != name) return;
+    found = true;
+    if (value.IsNull()) return;  // an empty section keeps its defaults
+    if (!value.IsMap())
+      throw ConfigError(key, lineOf(source, value) + "section '" + key + "' must be a map of keys");
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      const std::string field_key = it->first.as<std::string>();
+      FieldMatcher matcher{field_key, source, key, it->second};
+      options.fields(matcher);
+      if (!matcher.found) {
+        KeyLister lister;
+        options.fields(lister);
+        throw ConfigError(key + "." + field_key, lineOf(source, it->first) + "unknown key '" +
+                                                     field_key + "' in section '" + key +
+                                                     "' (valid: " + lister.keys + ")");
+      }
+    }
+  }
+};
+
+struct SectionLister {
+  std::string names;
+  template <class Options>
+  void operator()(const char* name, Options&, const char*) {
+    names += (names.empty() ? "" : ", ") + std::string(name);
+  }
+};
+
+YAML::Node parseYaml(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+  }
+}
+
+// The line of the key that set `field` ("cost.turn_weight_per_rad" or a prefix such as
+// "mission.box"), or 0 when the file did not set it.
+int lineOfField(const YAML::Node& root, const std::string& field) {
+  const auto dot = field.find('.');
+  if (dot == std::string::npos || !root.IsMap()) return 0;
+  const std::string section = field.substr(0, dot), key = field.substr(dot + 1);
+  const YAML::Node s = root[section];
+  if (!s || !s.IsMap()) return 0;
+  for (int pass = 0; pass < 2; ++pass) {  // the exact key first, then a key the field names
+    for (auto it = s.begin(); it != s.end(); ++it) {
+      const std::string k = it->first.as<std::string>();
+      if (pass == 0 ? k == key : k.rfind(key + "_", 0) == 0) return it->first.Mark().line + 1;
+    }
+  }
+  return 0;
+}
+
+struct YamlWriter {
+  std::ostringstream& out;
+  bool comments;
+  void value(double v) { out << formatDouble(v); }
+  void value(int v) { out << v; }
+  void value(std::uint64_t v) { out << v; }
+  void value(bool v) { out << (v ? "true" : "false"); }
+  void value(const std::string& v) {
+    YAML::Emitter e;
+    e << YAML::DoubleQuoted << v;
+    out << e.c_str();
+  }
+  void value(const Eigen::Vector3d& v) {
+    out << "[" << formatDouble(v.x()) << ", " << formatDouble(v.y()) << ", " << formatDouble(v.z())
+        << "]";
+  }
+  template <class T>
+  void operator()(const char* key, T& field, const char* comment) {
+    out << "  " << key << ": ";
+    value(field);
+    if (comments && comment && *comment) out << "  # " << comment;
+    out << "\n";
+  }
+};
+
+struct SectionWriter {
+  std::ostringstream& out;
+  bool comments;
+  template <class Options>
+  void operator()(const char* name, Options& options, const char* comment) {
+    if (comments) out << "\n# " << comment << "\n";
+    out << name << ":\n";
+    YamlWriter writer{out, comments};
+    options.fields(writer);
+  }
+};
+
+}  // namespace
+
+void overlayConfig(mission::Config& config, const std::string& text, const std::string& name) {
+  const YAML::Node root = parseYaml(text, name);
+  if (root.IsNull()) return;  // an empty file keeps every default
+  if (!root.IsMap())
+    throw ConfigError(lineOf(name, root) + "the file must be a map of sections (" +
+                      [&] {
+                        SectionLister l;
+                        config.sections(l);
+                        return l.names;
+                      }() +
+                      ")");
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    SectionMatcher matcher{key, name, it->second};
+    config.sections(matcher);
+    if (!matcher.found) {
+      SectionLister lister;
+      config.sections(lister);
+      throw ConfigError(key, lineOf(name, it->first) + "unknown section '" + key +
+                                 "' (valid: " + lister.names + ")");
+    }
+  }
+}
+
+void validateConfig(const mission::Config& config, const std::string& source_name,
+                    const std::string& source_text) {
+  try {
+    config.validate();
+  } catch (const ConfigError& e) {
+    if (source_name.empty()) throw;
+    int line = 0;
+    try {
+      line = lineOfField(YAML::Load(source_text), e.field());
+    } catch (const YAML::Exception&) {
+    }
+    if (line == 0) throw;
+    throw ConfigError(e.field(), source_name + ":" + std::to_string(line) + ": " + e.what());
+  }
+}
+
+mission::Config parseConfig(const std::string& text, const std::string& name) {
+  mission::Config config;
+  overlayConfig(config, text, name);
+  validateConfig(config, name, text);
+  return config;
+}
+
+mission::Config loadConfig(const std::string& path) {
+  const std::string name = path == "-" ? "<stdin>" : path;
+  return parseConfig(readFile(path), name);
+}
+
+std::string configToYaml(const mission::Config& config, bool comments) {
+  std::ostringstream out;
+  if (comments)
+    out << "# Vantage mission configuration. Units are in the key names (_m metres, _s seconds,\n"
+           "# _deg degrees, _rad radians, _mps metres per second). Positions are local ENU metres\n"
+           "# (x east, y north, z up, z = 0 the ground) around the home point below.\n";
+  mission::Config copy = config;
+  SectionWriter writer{out, comments};
+  copy.sections(writer);
+  return out.str();
+}
+
+void writeConfig(const mission::Config& config, const std::string& path) {
+  writeFileAtomic(path, configToYaml(config, true));
+}
+
+}  // namespace vantage::io

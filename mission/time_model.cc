@@ -1,0 +1,1 @@
+#include "mission/time_model.h"
