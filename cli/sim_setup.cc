@@ -1,0 +1,115 @@
+#include "cli/sim_setup.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/camera.h"
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "io/config_io.h"
+
+namespace vantage::cli {
+
+std::vector<double> parseNumbers(const std::string& text, const std::string& flag, std::size_t count) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      out.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw ConfigError(flag, flag + " = \"" + text + "\": \"" + item + "\" is not a number");
+    }
+  }
+  if (out.size() != count)
+    throw ConfigError(flag, flag + " = \"" + text + "\": must be " + std::to_string(count) +
+                                " comma-separated numbers");
+  return out;
+}
+
+void addSimFlags(CLI::App* sub, SimArgs& a, bool with_method_and_start) {
+  sub->add_option("--scene", a.scene, "Bundled scene name (see 'vantage scenes') or a PLY/OBJ/STL mesh file")
+      ->required();
+  sub->add_option("--config", a.config_file, "Mission file (YAML); flags below override it");
+  sub->add_option("--box", a.box, "Exploration box xmin,ymin,zmin,xmax,ymax,zmax in metres "
+                                  "(default: the scene's extents + 2 m on every side and above)")
+      ->delimiter(',')
+      ->expected(6);
+  if (with_method_and_start) {
+    sub->add_option("--start", a.start, "Start point x,y on the ground in metres (default: "
+                                        "south of the box centre, one hull offset outside the box)")
+        ->delimiter(',')
+        ->expected(2);
+    sub->add_option("--method", a.method, "Gain model: expected_uncertainty (the paper's), "
+                                          "proximity_count, vasquez_gomez, occlusion_aware, "
+                                          "unobserved_voxel, rear_side_voxel, rear_side_entropy, "
+                                          "average_entropy");
+  }
+  sub->add_option("--time-limit", a.time_limit_s, "Time limit t_max in seconds (mission.time_limit_s)");
+  sub->add_option("--views", a.views, "Viewpoint budget (mission.max_views)");
+  sub->add_option("--seed", a.seed, "Random seed: the same seed repeats the same run (mission.seed)");
+  sub->add_option("--size", a.image_size_px, "Simulated depth image size in pixels (camera.render_image_size_px)");
+  sub->add_option("--frame-rate", a.frame_rate_hz, "Frames integrated per second of flight (camera.frame_rate_hz)");
+  sub->add_option("--candidates", a.candidates, "Candidates per decision (candidates.count)");
+  sub->add_option("--rays", a.rays, "Rays per axis of a predicted frame (gain.rays_per_axis)");
+  sub->add_flag("--no-return-guarantee", a.no_return_guarantee,
+                "Do not drop candidates from which home is out of time (the paper's setting)");
+  sub->add_flag("--no-time-cost", a.no_time_cost, "Disable the time-dependent cost of Eq. (17)");
+  sub->add_option("--threads", a.threads, "Scoring threads (default: all cores)");
+  sub->add_option("--out", a.out, "Output folder (created; files are replaced atomically)")->required();
+}
+
+Eigen::Vector3d defaultStart(const Box& box, double hull_offset_m) {
+  return {box.center().x(), box.min_m.y() - hull_offset_m, 0.0};
+}
+
+std::vector<Eigen::Vector3d> circleStarts(const Box& box, double hull_offset_m, int n) {
+  const Eigen::Vector2d c = box.center().head<2>();
+  const double radius = 0.5 * box.size().head<2>().norm() + hull_offset_m;
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < n; ++i) {
+    const double a = -0.5 * kPi + 2.0 * kPi * i / n;
+    out.emplace_back(c.x() + radius * std::cos(a), c.y() + radius * std::sin(a), 0.0);
+  }
+  return out;
+}
+
+mission::Config effectiveConfig(const SimArgs& a, const io::Scene& scene) {
+  mission::Config c;
+  std::string text;
+  const std::string name = a.config_file == "-" ? "<stdin>" : a.config_file;
+  bool box_from_file = false, start_from_file = false;
+  if (!a.config_file.empty()) {
+    text = io::readFile(a.config_file);
+    io::overlayConfig(c, text, name);
+    box_from_file = text.find("box_min_m") != std::string::npos || text.find("box_max_m") != std::string::npos;
+    start_from_file = text.find("start_m") != std::string::npos;
+  }
+  if (!a.box.empty()) {
+    c.mission.box.min_m = Eigen::Vector3d(a.box[0], a.box[1], a.box[2]);
+    c.mission.box.max_m = Eigen::Vector3d(a.box[3], a.box[4], a.box[5]);
+  } else if (!box_from_file) {
+    c.mission.box = scene.default_box;
+  }
+  if (!a.start.empty()) {
+    c.mission.start_m = Eigen::Vector3d(a.start[0], a.start[1], 0.0);
+  } else if (!start_from_file) {
+    c.mission.start_m = defaultStart(c.mission.box, c.hull.offset_m);
+  }
+  if (a.time_limit_s) c.mission.time_limit_s = *a.time_limit_s;
+  if (a.views) c.mission.max_views = *a.views;
+  if (a.method) c.gain.model = *a.method;
+  if (a.seed) c.mission.seed = *a.seed;
+  if (a.image_size_px) c.camera.render_image_size_px = *a.image_size_px;
+  if (a.frame_rate_hz) c.camera.frame_rate_hz = *a.frame_rate_hz;
+  if (a.candidates) c.candidates.count = *a.candidates;
+  if (a.rays) c.gain.rays_per_axis = *a.rays;
+  if (a.no_return_guarantee) c.mission.return_guarantee = false;
+  if (a.no_time_cost) c.mission.time_cost = false;
+  io::validateConfig(c, a.config_file.empty() ? "" : name, text);
+  return c;
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,53 @@
+#pragma once
+// What `simulate` and `compare` share: the scene, box, start and configuration flags.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "io/scene.h"
+#include "mission/config.h"
+
+namespace vantage::cli {
+
+struct SimArgs {
+  std::string scene;        // bundled name or mesh file
+  std::string config_file;  // optional mission.yaml
+  std::vector<double> box;  // xmin,ymin,zmin,xmax,ymax,zmax
+  std::vector<double> start;  // x,y
+  std::optional<double> time_limit_s;
+  std::optional<int> views;
+  std::optional<std::string> method;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> image_size_px;
+  std::optional<double> frame_rate_hz;
+  std::optional<int> candidates;
+  std::optional<int> rays;
+  bool no_return_guarantee = false;
+  bool no_time_cost = false;
+  int threads = 0;
+  std::string out;
+};
+
+// Registers the flags shared by simulate and compare on `sub`.
+void addSimFlags(CLI::App* sub, SimArgs& args, bool with_method_and_start);
+
+// The effective configuration: defaults, then --config, then the flags; the box defaults to the
+// scene's (bundled suggestion, else mesh bounds + 2 m on every side and above) and the start to
+// defaultStart(). Validated (ConfigError).
+mission::Config effectiveConfig(const SimArgs& args, const io::Scene& scene);
+
+// The documented default start: on the ground, south of the box centre, one hull offset outside
+// the box: (centre x, min y - hull offset, 0).
+Eigen::Vector3d defaultStart(const Box& box, double hull_offset_m);
+
+// Starts for the paper's protocol: n points equally spaced on a circle on the ground around the
+// box (radius: half the box diagonal in x-y plus the hull offset), the first one south.
+std::vector<Eigen::Vector3d> circleStarts(const Box& box, double hull_offset_m, int n);
+
+// Parses "a,b,c" lists given as one CLI11 value.
+std::vector<double> parseNumbers(const std::string& text, const std::string& flag, std::size_t count);
+
+}  // namespace vantage::cli

@@ -1,0 +1,90 @@
+#pragma once
+// The exploration mission (MODEL.md sections 6, 8, 10): vertical take-off, then for each
+// decision rebuild the hull, sample candidates, plan their paths, score them in parallel, fly
+// to argmax U while integrating the frames, and record. Ends on the view budget, after landing
+// at the start, when nothing is left to gain, when no candidate is worth flying to, or at the
+// time limit; the vehicle then flies home and lands.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/camera.h"
+#include "core/voxel_grid.h"
+#include "mission/config.h"
+#include "mission/mission_plan.h"
+#include "mission/sampling.h"
+#include "mission/sensor_source.h"
+
+namespace vantage::mission {
+
+enum class MissionStatus { Explored, ViewBudget, ReturnedHome, TimeLimit, NoCandidates };
+// "explored", "view_budget", "returned_home", "time_limit", "no_candidates".
+const char* statusName(MissionStatus status);
+
+// One chosen viewpoint: a row of metrics.csv.
+struct ViewRecord {
+  int view = 0;                      // 1-based
+  Pose pose;
+  double mission_time_s = 0;         // on arrival
+  double decision_wall_s = 0;        // time to choose this view
+  double decision_cpu_s = 0;
+  double path_length_m = 0;          // total distance flown on arrival
+  double leg_length_m = 0;           // length of the path to this view
+  double global_uncertainty = 0;     // Eq. (19), after the flight to this view
+  std::int64_t explored_voxels = 0;
+  double surface_observed_frac = 0;  // NaN when there is no ground truth
+  double surface_good_frac = 0;
+  double direction_change_deg = 0;   // between the legs in and out (0 = straight on)
+  double gain = 0, cost = 0, utility = 0;
+  double t_critical_s = 0;
+  double return_time_s = 0;          // predicted time home from this view
+  double margin_s = 0;               // time_limit - (mission_time + return_time)
+  bool time_cost_active = false;
+  int candidates_sampled = 0;        // candidates on the hull
+  int candidates_reachable = 0;      // with a path and within the return guarantee
+};
+
+struct MissionResult {
+  MissionStatus status = MissionStatus::ViewBudget;
+  std::string reason;                 // one sentence for the operator
+  std::vector<ViewRecord> views;
+  std::vector<TimedPose> trajectory;  // every flown frame, take-off to landing
+  MissionPlan plan;                   // take-off, views, return, landing with predicted timing
+  double mission_time_s = 0;          // until landing
+  double path_length_m = 0;           // until landing
+  bool landed = false;
+  double landing_time_s = 0;
+  double t_critical_s = 0;            // first time T(t) became 1 (time_limit when never)
+};
+
+struct Progress {
+  int view = 0, max_views = 0;
+  double global_uncertainty = 0;
+  double decision_wall_s = 0;
+  double mission_time_s = 0, time_limit_s = 0;
+};
+
+class Explorer {
+ public:
+  // `truth_voxels`: ground-truth surface voxels for coverage metrics (may be empty).
+  // `threads`: scoring threads (0 = all cores). ConfigError on an invalid configuration.
+  Explorer(const Config& config, SensorSource& sensor, std::vector<std::int64_t> truth_voxels = {},
+           int threads = 0);
+  ~Explorer();
+
+  // Runs the whole mission. `progress` (optional) is called after every viewpoint.
+  MissionResult run(const std::function<void(const Progress&)>& progress = {});
+
+  const VoxelGrid& map() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vantage::mission
