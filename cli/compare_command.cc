@@ -1,0 +1,109 @@
+// vantage compare: the paper's protocol (MODEL.md section 10) for several gain models.
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "cli/commands.h"
+#include "cli/sim_setup.h"
+#include "cli/simulation_run.h"
+#include "core/error.h"
+#include "io/report.h"
+
+namespace vantage::cli {
+
+Command addCompareCommand(CLI::App& app) {
+  struct Args {
+    SimArgs sim;
+    std::string methods = "expected_uncertainty,proximity_count,vasquez_gomez";
+    int starts = 10;
+    int jobs = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "compare", "Compare gain models with the paper's protocol: starts on a circle around the "
+                 "building, vertical take-off, N views each, time-dependent cost and return "
+                 "guarantee off; tables, the paper's Figures 7-10 and summary.md");
+  addSimFlags(sub, args->sim, false);
+  sub->add_option("--methods", args->methods, "Comma-separated gain models")->capture_default_str();
+  sub->add_option("--starts", args->starts, "Start points equally spaced on a circle on the ground")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  sub->add_option("--jobs", args->jobs, "Runs in parallel (default: all cores; each run scores on one thread)");
+  sub->footer("Example: vantage compare --scene gz_house_1 --starts 10 --views 40 --out out/compare");
+  return {sub, [args] {
+            const io::Scene scene = io::loadScene(args->sim.scene);
+            mission::Config base = effectiveConfig(args->sim, scene);
+            base.mission.time_cost = false;         // MODEL 10: time-dependent cost off
+            base.mission.return_guarantee = false;  // the paper's comparison runs without it
+            if (!args->sim.time_limit_s) base.mission.time_limit_s = 1e6;
+
+            std::vector<std::string> methods;
+            std::stringstream list(args->methods);
+            for (std::string m; std::getline(list, m, ',');)
+              if (!m.empty()) methods.push_back(m);
+            if (methods.empty()) throw ConfigError("--methods", "--methods = \"\": must name at least one gain model");
+
+            const auto starts = circleStarts(base.mission.box, base.hull.offset_m, args->starts);
+            struct Job {
+              std::size_t method, start;
+            };
+            std::vector<Job> jobs;
+            std::vector<mission::Config> configs;
+            for (std::size_t m = 0; m < methods.size(); ++m) {
+              for (std::size_t s = 0; s < starts.size(); ++s) {
+                mission::Config c = base;
+                c.gain.model = methods[m];
+                c.mission.start_m = starts[s];
+                c.validate();  // a bad method name fails here, before any run
+                jobs.push_back({m, s});
+                configs.push_back(c);
+              }
+            }
+            std::vector<io::MethodRuns> results(methods.size());
+            for (std::size_t m = 0; m < methods.size(); ++m) {
+              results[m].method = methods[m];
+              results[m].runs.resize(starts.size());
+            }
+            const int workers = std::max(1, std::min<int>(args->jobs > 0 ? args->jobs
+                                                                        : std::thread::hardware_concurrency(),
+                                                         static_cast<int>(jobs.size())));
+            std::atomic<std::size_t> next{0}, done{0};
+            std::mutex mutex;
+            std::exception_ptr failure;
+            auto work = [&] {
+              for (std::size_t j; (j = next++) < jobs.size();) {
+                try {
+                  const Job& job = jobs[j];
+                  const std::string dir = args->sim.out + "/runs/" + methods[job.method] + "/start_" +
+                                          std::to_string(job.start + 1);
+                  SimulationOutcome o = runSimulation(configs[j], scene, dir, 1, false);
+                  results[job.method].runs[job.start] = std::move(o.result);
+                  std::lock_guard<std::mutex> lock(mutex);
+                  std::fprintf(stderr, "compare: %zu/%zu runs done (%s, start %zu)\n", ++done, jobs.size(),
+                               methods[job.method].c_str(), job.start + 1);
+                } catch (...) {
+                  std::lock_guard<std::mutex> lock(mutex);
+                  if (!failure) failure = std::current_exception();
+                  next = jobs.size();
+                }
+              }
+            };
+            std::vector<std::thread> pool;
+            for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+            work();
+            for (auto& t : pool) t.join();
+            if (failure) std::rethrow_exception(failure);
+            io::writeComparisonReport(results, args->sim.out);
+            std::cout << "compare: " << jobs.size() << " runs; tables, figures and summary.md in "
+                      << args->sim.out << "/\n";
+            return 0;
+          }};
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,36 @@
+// vantage simulate: a whole exploration of a scene mesh with the simulated depth camera.
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/sim_setup.h"
+#include "cli/simulation_run.h"
+
+namespace vantage::cli {
+
+Command addSimulateCommand(CLI::App& app) {
+  auto args = std::make_shared<SimArgs>();
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Explore a scene mesh with the simulated depth camera and write the metrics, "
+                  "trajectory, map, plots and the waypoint mission");
+  addSimFlags(sub, *args, true);
+  sub->add_flag("--quiet,-q", *quiet, "No progress display");
+  sub->footer(
+      "Writes to --out: run.yaml, metrics.csv/.json, trajectory.csv, viewpoints.csv, summary.json,\n"
+      "map.ot + map.vmap (the full map state; map.bt opens in octovis), SVG plots, and the mission\n"
+      "in every export format under mission/. Example:\n"
+      "  vantage simulate --scene gz_house_1 --views 20 --out out/house");
+  return {sub, [args, quiet] {
+            const SimulationOutcome r = runSimulation(*args, !*quiet);
+            printSummary(r, std::cout);
+            return 0;
+          }};
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,117 @@
+#include "cli/simulation_run.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <ostream>
+
+#include "core/octomap_convert.h"
+#include "io/atomic_file.h"
+#include "io/config_io.h"
+#include "io/export_all.h"
+#include "io/map_io.h"
+#include "io/report.h"
+#include "io/sim_sensor.h"
+
+namespace vantage::cli {
+
+namespace {
+
+// Smallest distance from the flown path to the scene mesh (not the map), checked at every
+// frame and between frames every 0.1 m.
+double minClearanceToMesh(const io::DepthRenderer& renderer, const mission::MissionResult& r,
+                          double ignore_below_m) {
+  double best = std::numeric_limits<double>::infinity();
+  const auto& tr = r.trajectory;
+  for (std::size_t i = 0; i < tr.size(); ++i) {
+    const Eigen::Vector3d a = tr[i].pose.position_m;
+    const Eigen::Vector3d b = i + 1 < tr.size() ? tr[i + 1].pose.position_m : a;
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.1)));
+    for (int k = 0; k < steps; ++k) {
+      const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(k) / steps);
+      if (p.z() < ignore_below_m) continue;  // take-off and landing at the start
+      best = std::min(best, renderer.distanceToMesh(p));
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& scene,
+                                const std::string& out_dir, int threads, bool progress,
+                                const std::string& label) {
+  io::makeDirectories(out_dir);
+  io::writeConfig(config, out_dir + "/run.yaml");
+
+  io::SimulatedSensor sensor(scene.mesh, config.camera, config.mission.seed);
+  VoxelGrid truth_grid(config.mission.box, config.map);
+  std::vector<std::int64_t> truth = io::groundTruthSurfaceVoxels(scene.mesh, truth_grid);
+  mission::Explorer explorer(config, sensor, std::move(truth), threads);
+
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto show = [&](const mission::Progress& p) {
+    if (!progress) return;
+    std::fprintf(stderr, "%s%sview %3d/%d  uncertainty %.4f  decision %6.3f s  mission %7.1f s  left %7.1f s%s",
+                 tty ? "\r" : "", label.c_str(), p.view, p.max_views, p.global_uncertainty,
+                 p.decision_wall_s, p.mission_time_s, p.time_limit_s - p.mission_time_s,
+                 tty ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  SimulationOutcome out;
+  out.config = config;
+  out.out_dir = out_dir;
+  out.result = explorer.run(show);
+  if (progress && tty) std::fprintf(stderr, "\n");
+  out.min_clearance_to_mesh_m =
+      minClearanceToMesh(sensor.renderer(), out.result, config.mission.min_altitude_m);
+
+  io::writeMissionReport(out.result, mission::statusName(out.result.status), explorer.map(),
+                         out.min_clearance_to_mesh_m, out_dir);
+  io::saveMap(explorer.map(), out_dir + "/map");
+  {
+    const auto tree = toOcTree(explorer.map());
+    const std::string bt = out_dir + "/map.bt", tmp = bt + ".tmp";
+    if (!tree->writeBinary(tmp) || std::rename(tmp.c_str(), bt.c_str()) != 0)
+      throw InputError(bt + ": cannot write");
+  }
+  io::makeDirectories(out_dir + "/mission");
+  io::exportAll(out.result.plan, out_dir + "/mission", io::Firmware::Px4);
+  return out;
+}
+
+SimulationOutcome runSimulation(const SimArgs& args, bool progress) {
+  const io::Scene scene = io::loadScene(args.scene);
+  const mission::Config config = effectiveConfig(args, scene);
+  return runSimulation(config, scene, args.out, args.threads, progress);
+}
+
+void printSummary(const SimulationOutcome& o, std::ostream& out) {
+  const auto& r = o.result;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "status: %s (%s)\nviews: %zu   mission time: %.1f s of %.0f s   path: %.1f m   landed: %s\n",
+                mission::statusName(r.status), r.reason.c_str(), r.views.size(), r.mission_time_s,
+                o.config.mission.time_limit_s, r.path_length_m, r.landed ? "yes" : "no");
+  out << line;
+  if (!r.views.empty()) {
+    const auto& v = r.views.back();
+    std::vector<double> d;
+    for (const auto& x : r.views) d.push_back(x.decision_wall_s);
+    std::sort(d.begin(), d.end());
+    std::snprintf(line, sizeof line,
+                  "global uncertainty: %.4f   explored voxels: %lld   surface observed: %.1f %%  "
+                  "(sigma <= 0.1 m: %.1f %%)\ndecision time: median %.3f s   min clearance to the "
+                  "mesh: %.2f m\n",
+                  v.global_uncertainty, static_cast<long long>(v.explored_voxels),
+                  100.0 * v.surface_observed_frac, 100.0 * v.surface_good_frac, d[d.size() / 2],
+                  o.min_clearance_to_mesh_m);
+    out << line;
+  }
+  out << "outputs: " << o.out_dir << "/ (summary.json, metrics.csv, plots *.svg, mission/)\n";
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,29 @@
+#pragma once
+// One simulated exploration from flags to files, shared by simulate, compare and demo.
+
+#include <iosfwd>
+#include <string>
+
+#include "cli/sim_setup.h"
+#include "mission/explorer.h"
+
+namespace vantage::cli {
+
+struct SimulationOutcome {
+  mission::Config config;
+  mission::MissionResult result;
+  double min_clearance_to_mesh_m = 0;
+  std::string out_dir;
+};
+
+// Loads the scene, runs the mission and writes every output into args.out. With `progress`, a
+// line per viewpoint goes to standard error.
+SimulationOutcome runSimulation(const SimArgs& args, bool progress);
+// Runs with an explicit configuration (compare: one start and method of the protocol).
+SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& scene,
+                                const std::string& out_dir, int threads, bool progress,
+                                const std::string& label = "");
+
+void printSummary(const SimulationOutcome& outcome, std::ostream& out);
+
+}  // namespace vantage::cli
