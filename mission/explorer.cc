@@ -88,7 +88,7 @@ void predictedViews(const geometry::Path& path, double spacing_m, const Eigen::V
 
 struct Explorer::Impl {
   Config config;
-  SensorSource& sensor;
+  SensorSource* sensor;  // null for replanning
   std::vector<std::int64_t> truth;
   int threads;
   VoxelGrid grid;
@@ -109,12 +109,13 @@ struct Explorer::Impl {
   MissionResult result;
   DepthFrame frame;
 
-  Impl(const Config& c, SensorSource& s, std::vector<std::int64_t> truth_voxels, int n_threads)
+  Impl(const Config& c, SensorSource* s, std::vector<std::int64_t> truth_voxels, int n_threads,
+       VoxelGrid map)
       : config((c.validate(), c)),
         sensor(s),
         truth(std::move(truth_voxels)),
         threads(n_threads > 0 ? n_threads : std::max(1u, std::thread::hardware_concurrency())),
-        grid(c.mission.box, c.map),
+        grid(std::move(map)),
         updater(c.map, c.camera),
         gain_model(makeGainModel(c.gain, c.camera, c.map)),
         rng(c.mission.seed) {
@@ -187,7 +188,7 @@ struct Explorer::Impl {
   }
 
   void integrateAt(const Pose& pose, double t) {
-    if (sensor.frameAt(pose, t, frame)) updater.integrate(grid, frame);
+    if (sensor->frameAt(pose, t, frame)) updater.integrate(grid, frame);
   }
 
   // Flies `path` from the current position, integrating frames at the frame rate.
@@ -234,8 +235,7 @@ struct Explorer::Impl {
   }
 
   // Scores all candidates in parallel: path, return guarantee, predicted gain, cost, utility.
-  void score(std::vector<Scored>& cands, const geometry::ClearanceField& field, double t_critical,
-             bool time_cost_active) {
+  void score(std::vector<Scored>& cands, const geometry::ClearanceField& field, bool time_cost_active) {
     const int n = static_cast<int>(cands.size());
     const int workers = std::max(1, std::min(threads, n));
     auto work = [&](int w) {
@@ -289,7 +289,6 @@ struct Explorer::Impl {
     for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
     work(0);
     for (auto& th : pool) th.join();
-    (void)t_critical;
 
     if (gain_model->isBaseline()) {  // MODEL 9: gain normalised over the candidates, no cost
       double best = 0;
@@ -306,6 +305,56 @@ struct Explorer::Impl {
     }
   }
 
+  // One decision from the current state: hull, candidates, paths, scores (nothing is flown).
+  struct Decide {
+    std::unique_ptr<geometry::ClearanceField> field;
+    std::unique_ptr<geometry::PathPlanner> planner;
+    Return back;
+    double t_critical = 0;
+    bool time_cost_active = false;
+    std::vector<Scored> cands;
+    int sampled = 0, best = -1, reachable = 0, out_of_time = 0;
+    double best_gain = 0;
+  };
+  Decide decide() {
+    const MissionOptions& mo = config.mission;
+    Decide d;
+    d.field = std::make_unique<geometry::ClearanceField>(grid);
+    d.planner = std::make_unique<geometry::PathPlanner>(*d.field, area, planning_bounds, config.paths,
+                                                        clearance(), mo.seed);
+    d.back = returnFrom(*d.planner, *d.field, position_m);
+    d.t_critical = criticalTime(mo.time_limit_s, d.back.time_s, mo.reserve_s);
+    d.time_cost_active = mo.time_cost && t_s >= d.t_critical;
+    try {
+      const geometry::Hull hull = geometry::buildHull(grid, config.hull);
+      const auto samples =
+          geometry::sampleCandidates(hull, *d.field, area, mo.box, config.candidates, config.camera, rng);
+      d.sampled = static_cast<int>(samples.size());
+      for (const auto& sample : samples) {
+        Scored c;
+        c.pose = sample.pose;
+        d.cands.push_back(c);
+      }
+    } catch (const InputError&) {
+      // No non-free voxel left: nothing to wrap, nothing left to explore.
+    }
+    if (d.time_cost_active) {  // after t_critical the start is a candidate (paper 3.8)
+      Scored h;
+      h.is_home = true;
+      h.pose = Pose{home_m, yawTowardsAxis(home_m, axis_xy), pitch_rad};
+      d.cands.push_back(h);
+    }
+    score(d.cands, *d.field, d.time_cost_active);
+    for (int i = 0; i < static_cast<int>(d.cands.size()); ++i) {
+      d.out_of_time += d.cands[i].out_of_time ? 1 : 0;
+      if (!d.cands[i].valid) continue;
+      ++d.reachable;
+      d.best_gain = std::max(d.best_gain, d.cands[i].gain);
+      if (d.best < 0 || d.cands[i].utility > d.cands[d.best].utility) d.best = i;
+    }
+    return d;
+  }
+
   void land(const geometry::Path& return_path, const geometry::PathPlanner& planner,
             const geometry::ClearanceField& field) {
     const double t0 = t_s, d0 = distance_m;
@@ -317,6 +366,7 @@ struct Explorer::Impl {
   }
 
   MissionResult run(const std::function<void(const Progress&)>& progress) {
+    if (!sensor) throw PlanningError("this explorer has no sensor: it can only plan the next view");
     const MissionOptions& mo = config.mission;
     result = MissionResult{};
     result.plan.home = config.home;
@@ -359,45 +409,15 @@ struct Explorer::Impl {
       const auto wall0 = std::chrono::steady_clock::now();
       const double cpu0 = cpuSeconds();
 
-      auto field = std::make_unique<geometry::ClearanceField>(grid);
-      geometry::PathPlanner planner(*field, area, planning_bounds, config.paths, clearance(), mo.seed);
-      const Return back = returnFrom(planner, *field, position_m);
-      const double t_critical = criticalTime(mo.time_limit_s, back.time_s, mo.reserve_s);
-      const bool time_cost_active = mo.time_cost && t_s >= t_critical;
+      Decide d = decide();
+      auto& field = d.field;
+      geometry::PathPlanner& planner = *d.planner;
+      const double t_critical = d.t_critical;
+      const bool time_cost_active = d.time_cost_active;
       if (time_cost_active) t_critical_first_s = std::min(t_critical_first_s, t_s);
-
-      std::vector<Scored> cands;
-      int sampled = 0;
-      try {
-        const geometry::Hull hull = geometry::buildHull(grid, config.hull);
-        const auto samples =
-            geometry::sampleCandidates(hull, *field, area, mo.box, config.candidates, config.camera, rng);
-        sampled = static_cast<int>(samples.size());
-        for (const auto& s : samples) {
-          Scored c;
-          c.pose = s.pose;
-          cands.push_back(c);
-        }
-      } catch (const InputError&) {
-        // No non-free voxel left: nothing to wrap, nothing left to explore.
-      }
-      if (time_cost_active) {  // after t_critical the start is a candidate (paper 3.8)
-        Scored h;
-        h.is_home = true;
-        h.pose = Pose{home_m, yawTowardsAxis(home_m, axis_xy), pitch_rad};
-        cands.push_back(h);
-      }
-      score(cands, *field, t_critical, time_cost_active);
-
-      int best = -1, reachable = 0, out_of_time = 0;
-      double best_gain = 0;
-      for (int i = 0; i < static_cast<int>(cands.size()); ++i) {
-        out_of_time += cands[i].out_of_time ? 1 : 0;
-        if (!cands[i].valid) continue;
-        ++reachable;
-        best_gain = std::max(best_gain, cands[i].gain);
-        if (best < 0 || cands[i].utility > cands[best].utility) best = i;
-      }
+      std::vector<Scored>& cands = d.cands;
+      const int sampled = d.sampled, best = d.best, reachable = d.reachable, out_of_time = d.out_of_time;
+      const double best_gain = d.best_gain;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const double cpu = cpuSeconds() - cpu0;
 
@@ -534,7 +554,10 @@ struct Explorer::Impl {
 
 Explorer::Explorer(const Config& config, SensorSource& sensor, std::vector<std::int64_t> truth_voxels,
                    int threads)
-    : impl_(std::make_unique<Impl>(config, sensor, std::move(truth_voxels), threads)) {}
+    : impl_(std::make_unique<Impl>(config, &sensor, std::move(truth_voxels), threads,
+                                   VoxelGrid((config.validate(), config.mission.box), config.map))) {}
+Explorer::Explorer(const Config& config, VoxelGrid map, int threads)
+    : impl_(std::make_unique<Impl>(config, nullptr, std::vector<std::int64_t>{}, threads, std::move(map))) {}
 Explorer::~Explorer() = default;
 
 MissionResult Explorer::run(const std::function<void(const Progress&)>& progress) {
@@ -542,5 +565,37 @@ MissionResult Explorer::run(const std::function<void(const Progress&)>& progress
 }
 
 const VoxelGrid& Explorer::map() const { return impl_->grid; }
+
+Decision Explorer::decideNext(const VehicleState& state) {
+  Impl& m = *impl_;
+  m.position_m = state.position_m;
+  m.direction = state.direction_of_motion;
+  m.t_s = state.elapsed_s;
+  const auto wall0 = std::chrono::steady_clock::now();
+  Impl::Decide d = m.decide();
+  Decision out;
+  out.sampled = d.sampled;
+  out.t_critical_s = d.t_critical;
+  out.return_time_s = d.back.time_s;
+  out.time_cost_active = d.time_cost_active;
+  for (const Scored& c : d.cands) {
+    if (!c.valid) continue;
+    RankedCandidate r;
+    r.pose = c.pose;
+    r.is_home = c.is_home;
+    r.path_m = c.path.points_m;
+    r.path_length_m = c.path_length_m;
+    r.max_turn_rad = c.max_turn_rad;
+    r.gain = c.gain * (m.gain_model->isBaseline() ? 1.0 : m.config.gain.gain_scale);
+    r.cost = c.cost;
+    r.utility = c.utility;
+    r.return_time_s = c.return_time_s;
+    out.ranked.push_back(std::move(r));
+  }
+  std::stable_sort(out.ranked.begin(), out.ranked.end(),
+                   [](const RankedCandidate& a, const RankedCandidate& b) { return a.utility > b.utility; });
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
 
 }  // namespace vantage::mission

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "core/camera.h"
+#include "core/cost.h"
 #include "core/voxel_grid.h"
 #include "mission/config.h"
 #include "mission/mission_plan.h"
@@ -69,8 +70,37 @@ struct Progress {
   double mission_time_s = 0, time_limit_s = 0;
 };
 
+// Where the vehicle is when a decision is asked for (in-flight replanning).
+struct VehicleState {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction_of_motion = Eigen::Vector3d::Zero();  // zero: none (hovering)
+  double elapsed_s = 0;  // mission time so far
+};
+
+// One scored candidate of a decision, with its utility breakdown.
+struct RankedCandidate {
+  Pose pose;
+  bool is_home = false;                  // the start (a candidate after t_critical)
+  std::vector<Eigen::Vector3d> path_m;   // from the vehicle to the candidate
+  double path_length_m = 0, max_turn_rad = 0;
+  double gain = 0;                       // scaled by gain.gain_scale (baselines: raw)
+  CostBreakdown cost;
+  double utility = 0;
+  double return_time_s = 0;              // from the candidate
+};
+
+struct Decision {
+  std::vector<RankedCandidate> ranked;   // the valid candidates, best utility first
+  int sampled = 0;                       // candidates on the hull
+  double t_critical_s = 0, return_time_s = 0;  // from the vehicle's position now
+  bool time_cost_active = false;
+  double wall_s = 0;
+};
+
 class Explorer {
  public:
+  // For replanning: a map as it stands and no sensor (run() then throws PlanningError).
+  Explorer(const Config& config, VoxelGrid map, int threads = 0);
   // `truth_voxels`: ground-truth surface voxels for coverage metrics (may be empty).
   // `threads`: scoring threads (0 = all cores). ConfigError on an invalid configuration.
   Explorer(const Config& config, SensorSource& sensor, std::vector<std::int64_t> truth_voxels = {},
@@ -81,6 +111,10 @@ class Explorer {
   MissionResult run(const std::function<void(const Progress&)>& progress = {});
 
   const VoxelGrid& map() const;
+
+  // One decision from `state` on the current map, nothing flown: the candidates ranked by
+  // utility. Deterministic for the configuration's seed.
+  Decision decideNext(const VehicleState& state);
 
  private:
   struct Impl;
