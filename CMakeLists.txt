@@ -68,6 +68,7 @@ add_subdirectory(geometry)
 add_subdirectory(mission)
 add_subdirectory(io)
 add_subdirectory(cli)
+add_subdirectory(examples)
 
 if(VANTAGE_BUILD_TESTS)
   enable_testing()

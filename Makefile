@@ -29,8 +29,10 @@ build: deps
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The main job: a whole simulated exploration of the bundled default scene.
+DEMO_FLAGS ?= --scene gz_house_1 --views 20 --out out/demo
 demo: build
-	./$(BUILD)/bin/vantage demo
+	./$(BUILD)/bin/vantage simulate $(DEMO_FLAGS)
 
 bench: build
 	./$(BUILD)/bin/vantage bench

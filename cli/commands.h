@@ -25,6 +25,9 @@ Command addBenchCommand(CLI::App& app);     // bench_command.cc
 Command addSimulateCommand(CLI::App& app);  // simulate_command.cc
 Command addCompareCommand(CLI::App& app);   // compare_command.cc
 Command addExportCommand(CLI::App& app);    // export_command.cc
-Command addDemoCommand(CLI::App& app);      // demo_command.cc
+Command addPlanCommand(CLI::App& app);      // plan_command.cc
+Command addIntegrateCommand(CLI::App& app); // integrate_command.cc
+Command addNextCommand(CLI::App& app);      // next_command.cc
+Command addSessionCommand(CLI::App& app);   // session_command.cc
 
 }  // namespace vantage::cli

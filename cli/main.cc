@@ -62,8 +62,17 @@ int main(int argc, char** argv) {
 #ifdef VANTAGE_HAS_BENCH
   add(cli::addBenchCommand(app));
 #endif
-#ifdef VANTAGE_HAS_DEMO
-  add(cli::addDemoCommand(app));
+#ifdef VANTAGE_HAS_PLAN
+  add(cli::addPlanCommand(app));
+#endif
+#ifdef VANTAGE_HAS_INTEGRATE
+  add(cli::addIntegrateCommand(app));
+#endif
+#ifdef VANTAGE_HAS_NEXT
+  add(cli::addNextCommand(app));
+#endif
+#ifdef VANTAGE_HAS_SESSION
+  add(cli::addSessionCommand(app));
 #endif
 
   try {

@@ -25,3 +25,6 @@ vantage_test_program(cli_tests cli vantage::io nlohmann_json::nlohmann_json)
 if(TARGET cli_tests)
   add_dependencies(cli_tests vantage)
 endif()
+
+# The example must keep building and running.
+add_test(NAME example_next_view COMMAND example_next_view)
