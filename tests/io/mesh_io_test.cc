@@ -1,0 +1,234 @@
+#include "io/mesh_io.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace vantage::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = VANTAGE_TEST_DATA_DIR;
+
+class MeshIoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("vantage_mesh_io_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& bytes) {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p;
+  }
+  std::string errorOf(const std::string& path) {
+    try {
+      readMesh(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  fs::path dir_;
+};
+
+double area(const TriangleMesh& m) {
+  double a = 0;
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3d p = m.vertices_m[t.x()].cast<double>(), q = m.vertices_m[t.y()].cast<double>(),
+                          r = m.vertices_m[t.z()].cast<double>();
+    a += 0.5 * (q - p).cross(r - p).norm();
+  }
+  return a;
+}
+
+const float kCube[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+const int kQuads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+
+template <class T>
+void put(std::string& out, T v, bool big_endian) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  if (big_endian)
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
+  out.append(reinterpret_cast<const char*>(b), sizeof(T));
+}
+
+// The unit cube as binary PLY with extra properties of several types around x y z (double).
+std::string binaryCubePly(bool big_endian) {
+  std::string s = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\ncomment made by mesh_io_test\nelement vertex 8\nproperty uchar red\n"
+                  "property double x\nproperty double y\nproperty double z\nproperty short extra\n"
+                  "element face 6\nproperty uint flags\nproperty list uchar uint vertex_indices\n"
+                  "element edge 1\nproperty int a\nproperty int b\nend_header\n";
+  for (const auto& v : kCube) {
+    put<std::uint8_t>(s, 200, big_endian);
+    for (float c : v) put<double>(s, c, big_endian);
+    put<std::int16_t>(s, -7, big_endian);
+  }
+  for (const auto& q : kQuads) {
+    put<std::uint32_t>(s, 0xDEADBEEF, big_endian);
+    put<std::uint8_t>(s, 4, big_endian);
+    for (int i : q) put<std::uint32_t>(s, static_cast<std::uint32_t>(i), big_endian);
+  }
+  put<std::int32_t>(s, 0, big_endian);
+  put<std::int32_t>(s, 1, big_endian);
+  return s;
+}
+
+std::string binaryCubeStl(std::uint32_t announced, int written) {
+  std::string s(80, ' ');
+  put<std::uint32_t>(s, announced, false);
+  int t = 0;
+  for (const auto& q : kQuads) {
+    const int tris[2][3] = {{q[0], q[1], q[2]}, {q[0], q[2], q[3]}};
+    for (const auto& tri : tris) {
+      if (t++ >= written) break;
+      for (int k = 0; k < 3; ++k) put<float>(s, 0.0f, false);
+      for (int k = 0; k < 3; ++k)
+        for (int a = 0; a < 3; ++a) put<float>(s, kCube[tri[k]][a], false);
+      put<std::uint16_t>(s, 0, false);
+    }
+  }
+  return s;
+}
+
+void expectUnitCube(const TriangleMesh& m, std::size_t vertices) {
+  EXPECT_EQ(m.vertices_m.size(), vertices);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  EXPECT_NEAR(area(m), 6.0, 1e-6);
+  EXPECT_TRUE(m.boundsMin().isApprox(Eigen::Vector3f(0, 0, 0)));
+  EXPECT_TRUE(m.boundsMax().isApprox(Eigen::Vector3f(1, 1, 1)));
+}
+
+TEST_F(MeshIoTest, ReadsAsciiPlyAndSplitsQuadsIntoFans) {
+  const TriangleMesh m = readMesh(kData + "/unit_cube.ply");
+  expectUnitCube(m, 8);
+  // Quad (0 3 2 1) becomes (0 3 2) and (0 2 1).
+  EXPECT_EQ(m.triangles[0], Eigen::Vector3i(0, 3, 2));
+  EXPECT_EQ(m.triangles[1], Eigen::Vector3i(0, 2, 1));
+}
+
+TEST_F(MeshIoTest, ReadsBinaryPlyBothEndiannessesWithExtraProperties) {
+  const TriangleMesh ascii = readMesh(kData + "/unit_cube.ply");
+  for (bool big : {false, true}) {
+    const TriangleMesh m = readMesh(write(big ? "be.ply" : "le.PLY", binaryCubePly(big)));
+    expectUnitCube(m, 8);
+    EXPECT_EQ(m.vertices_m, ascii.vertices_m);
+    EXPECT_EQ(m.triangles, ascii.triangles);
+  }
+}
+
+TEST_F(MeshIoTest, ReadsObjWithAllIndexForms) {
+  const TriangleMesh m = readMesh(kData + "/unit_cube.obj");
+  expectUnitCube(m, 8);
+  EXPECT_EQ(m.triangles, readMesh(kData + "/unit_cube.ply").triangles);
+}
+
+TEST_F(MeshIoTest, ReadsAsciiAndBinaryStl) {
+  expectUnitCube(readMesh(kData + "/unit_cube_ascii.stl"), 36);
+  // A binary STL whose 80-byte header starts with "solid" is still binary (size matches).
+  std::string bin = binaryCubeStl(12, 12);
+  bin.replace(0, 5, "solid");
+  expectUnitCube(readMesh(write("cube.stl", bin)), 36);
+}
+
+TEST_F(MeshIoTest, WritePlyMeshRoundTrips) {
+  const TriangleMesh m = readMesh(kData + "/unit_cube.obj");
+  const std::string p = (dir_ / "out.ply").string();
+  writePlyMesh(p, m, {"hello"});
+  const TriangleMesh back = readMesh(p);
+  EXPECT_EQ(back.vertices_m, m.vertices_m);
+  EXPECT_EQ(back.triangles, m.triangles);
+  EXPECT_EQ(readPlyPoints(p).comments, std::vector<std::string>{"hello"});
+}
+
+const std::string kPlyHead =
+    "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+
+TEST_F(MeshIoTest, EmptyMeshIsRejected) {
+  const std::string p = write("empty.ply", kPlyHead + "element face 0\nproperty list uchar int vertex_indices\n"
+                                                      "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n");
+  EXPECT_EQ(errorOf(p), p + ": the mesh has no triangles");
+  const std::string o = write("empty.obj", "# nothing\nv 0 0 0\n");
+  EXPECT_EQ(errorOf(o), o + ": the mesh has no triangles");
+  const std::string s = write("empty.stl", "solid x\nendsolid x\n");
+  EXPECT_EQ(errorOf(s), s + ": the mesh has no triangles");
+}
+
+TEST_F(MeshIoTest, NanCoordinatesAreRejected) {
+  const std::string p = write("nan.ply", kPlyHead + "element face 1\nproperty list uchar int vertex_indices\n"
+                                                    "end_header\n0 0 0\nnan 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
+  EXPECT_EQ(errorOf(p), p + ": vertex 1 has a non-finite coordinate");
+  const std::string o = write("nan.obj", "v 0 0 0\nv 1 NaN 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(errorOf(o), o + ":2: vertex has a non-finite coordinate");
+  std::string bin = binaryCubeStl(1, 1);
+  const float nan = std::nanf("");
+  std::memcpy(&bin[84 + 12 + 4], &nan, 4);  // first vertex, y
+  const std::string s = write("nan.stl", bin);
+  EXPECT_EQ(errorOf(s), s + ": triangle 0 has a non-finite coordinate");
+}
+
+TEST_F(MeshIoTest, IndicesOutOfRangeAreRejected) {
+  const std::string p = write("index.ply", kPlyHead + "element face 2\nproperty list uchar int vertex_indices\n"
+                                                      "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 7\n");
+  EXPECT_EQ(errorOf(p), p + ": face 1 uses vertex index 7, but the mesh has 4 vertices");
+  const std::string n = write("neg.ply", kPlyHead + "element face 1\nproperty list uchar int vertex_indices\n"
+                                                    "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 -1 2\n");
+  EXPECT_EQ(errorOf(n), n + ": face 0 uses vertex index -1, but the mesh has 4 vertices");
+  const std::string o = write("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 9\n");
+  EXPECT_EQ(errorOf(o), o + ": face on line 5 uses vertex index 9, but the mesh has 4 vertices");
+}
+
+TEST_F(MeshIoTest, UnknownFormatIsRejected) {
+  const std::string p = write("scene.xyz", "0 0 0\n");
+  EXPECT_EQ(errorOf(p), p + ": unknown mesh format \".xyz\" (supported: .ply, .obj, .stl)");
+  const std::string q = write("noext", "0 0 0\n");
+  EXPECT_EQ(errorOf(q), q + ": unknown mesh format \"\" (supported: .ply, .obj, .stl)");
+  const std::string r = write("ply_but_not.ply", "solid x\n");
+  EXPECT_EQ(errorOf(r), r + ": not a PLY file (the first line is not \"ply\")");
+  const std::string f = write("format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n");
+  EXPECT_EQ(errorOf(f), f + ":2: PLY header: unknown format \"binary_middle_endian\"");
+}
+
+TEST_F(MeshIoTest, TruncatedFilesAreRejected) {
+  const std::string full = binaryCubePly(false);
+  const std::size_t header = full.find("end_header\n") + 11;
+  // Each vertex record is 1 + 3 * 8 + 2 = 27 bytes: cut inside vertex 2.
+  const std::string p = write("cut.ply", full.substr(0, header + 2 * 27 + 5));
+  EXPECT_EQ(errorOf(p), p + ": truncated: the file ends inside element vertex 2");
+  const std::string a = write("cut_ascii.ply", kPlyHead + "element face 1\nproperty list uchar int vertex_indices\n"
+                                                          "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1\n");
+  EXPECT_EQ(errorOf(a), a + ": truncated: the file ends inside element face 0");
+  const std::string h = write("noend.ply", kPlyHead);
+  EXPECT_EQ(errorOf(h), h + ": PLY header has no end_header line (truncated file?)");
+  const std::string s = write("cut.stl", binaryCubeStl(12, 11));
+  EXPECT_EQ(errorOf(s), s + ": truncated binary STL: the header announces 12 triangles (684 bytes) but the "
+                            "file has 634 bytes");
+  const std::string t = write("tiny.stl", "abc");
+  EXPECT_EQ(errorOf(t), t + ": truncated binary STL: 3 bytes, shorter than the 84-byte header");
+  const std::string as = write("cut_ascii.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0");
+  EXPECT_EQ(errorOf(as), as + ": truncated ascii STL: the file ends inside a vertex");
+}
+
+TEST_F(MeshIoTest, MissingFileIsNamed) {
+  const std::string p = (dir_ / "absent.ply").string();
+  EXPECT_EQ(errorOf(p), p + ": no such file");
+}
+
+}  // namespace
+}  // namespace vantage::io
