@@ -52,8 +52,9 @@ Eigen::Matrix3d VoxelGrid::covariance(std::int32_t s) const {
 
 void VoxelGrid::setLogOdds(std::int64_t i, float l) {
   log_odds_[i] = l;
-  state_[i] = static_cast<std::uint8_t>(l > threshold_log_odds_ ? VoxelState::Occupied
-                                                                : VoxelState::Free);
+  const auto st = static_cast<std::uint8_t>(l > threshold_log_odds_ ? VoxelState::Occupied : VoxelState::Free);
+  if (state_[i] != st) ++stamp_.revision;
+  state_[i] = st;
 }
 
 std::int32_t VoxelGrid::ensureSlot(std::int64_t i) {
@@ -119,6 +120,7 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
   num_views_ = std::move(num_views);
   views_ = std::move(views);
   surface_point_ = std::move(surface_points);
+  ++stamp_.revision;
 }
 
 bool VoxelGrid::operator==(const VoxelGrid& o) const {

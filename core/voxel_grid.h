@@ -9,6 +9,7 @@
 // loops read.
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -136,6 +137,11 @@ class VoxelGrid {
 
   float occupiedThresholdLogOdds() const { return threshold_log_odds_; }
 
+  // Identity of this grid object (new for every copy) and a counter bumped whenever a voxel
+  // changes state: caches derived from the states (GainScratch) key on the pair.
+  std::uint64_t instanceId() const { return stamp_.id; }
+  std::uint64_t stateRevision() const { return stamp_.revision; }
+
   // Restores the whole state from raw arrays (serialisation); sizes are checked, InputError.
   void restore(std::vector<float> log_odds, std::vector<std::uint8_t> state,
                std::vector<std::int64_t> slot_voxel, std::vector<double> covariance,
@@ -163,6 +169,23 @@ class VoxelGrid {
   std::vector<std::uint8_t> num_views_;
   std::vector<Eigen::Vector3f> views_;
   std::vector<Eigen::Vector3f> surface_point_;
+
+  struct Stamp {
+    std::uint64_t id = next();
+    std::uint64_t revision = 0;
+    Stamp() = default;
+    Stamp(const Stamp&) : id(next()) {}
+    Stamp& operator=(const Stamp&) {
+      id = next();
+      revision = 0;
+      return *this;
+    }
+    static std::uint64_t next() {
+      static std::atomic<std::uint64_t> counter{0};
+      return ++counter;
+    }
+  };
+  Stamp stamp_;
 };
 
 }  // namespace vantage

@@ -1,0 +1,134 @@
+// Core benchmarks (issue 3): frame integration, frame gain (dense engine and OctoMap reference in
+// the same run, with their ratio), covariance intersection. Standard state: core/synthetic.h.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "core/covariance_intersection.h"
+#include "core/depth_uncertainty.h"
+#include "core/gain_model.h"
+#include "core/map_update.h"
+#include "core/octomap_convert.h"
+#include "core/reference_gain.h"
+#include "core/synthetic.h"
+
+namespace vantage {
+namespace {
+
+const VoxelGrid& benchState() {
+  static const VoxelGrid grid = makeBenchmarkState();
+  return grid;
+}
+
+void BM_Integrate(benchmark::State& state) {
+  const int size = static_cast<int>(state.range(0));
+  const MapOptions map;
+  const CameraOptions camera;
+  const SyntheticScene scene = benchmarkScene();
+  std::vector<DepthFrame> frames;
+  for (const Pose& p : benchmarkGainPoses()) frames.push_back(renderDepthFrame(scene, p, camera, size));
+  VoxelGrid grid = benchState();
+  MapUpdater updater(map, camera);
+  std::size_t k = 0;
+  std::int64_t endpoints = 0, surfaces = 0, refined = 0;
+  for (auto _ : state) {
+    updater.integrate(grid, frames[k++ % frames.size()]);
+    endpoints += updater.lastStats().endpoints;
+    surfaces += updater.lastStats().surface_updates;
+    refined += updater.lastStats().ci_refined;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["fps"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  state.counters["endpoints"] = endpoints / n;
+  state.counters["surface_updates"] = surfaces / n;
+  state.counters["ceres_refined"] = refined / n;
+}
+BENCHMARK(BM_Integrate)->Arg(256)->Arg(1020)->Unit(benchmark::kMillisecond);
+
+void BM_FrameGain(benchmark::State& state) {
+  const bool reference = state.range(0) != 0;
+  const MapOptions map;
+  const CameraOptions camera;
+  GainOptions gain;
+  gain.rays_per_axis = 64;
+  const VoxelGrid& grid = benchState();
+  const auto dense = makeGainModel(gain, camera, map);
+  const ReferenceGain ref(gain, camera, map);
+  const auto tree = toOcTree(grid);
+  const ReferenceSideData side = makeReferenceSideData(grid);
+  const std::vector<Pose> poses = benchmarkGainPoses();
+  GainScratch scratch;
+  dense->frameGain(grid, poses[0], scratch);
+  const std::int64_t s0 = scratch.voxel_steps, r0 = ref.voxelSteps();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Pose& p = poses[k++ % poses.size()];
+    benchmark::DoNotOptimize(reference ? ref.frameGain(*tree, side, p) : dense->frameGain(grid, p, scratch));
+  }
+  const double steps = static_cast<double>(reference ? ref.voxelSteps() - r0 : scratch.voxel_steps - s0);
+  state.counters["voxel_steps_per_frame"] = steps / state.iterations();
+  state.counters["ns_per_voxel_step"] =
+      benchmark::Counter(steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(reference ? "octomap reference" : "dense");
+}
+BENCHMARK(BM_FrameGain)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Both engines timed in one loop on identical rays and map; the counter is the ratio.
+void BM_FrameGainSpeedup(benchmark::State& state) {
+  CoreTimingOptions o;
+  o.repeats = 3;
+  o.include_1020 = false;
+  for (auto _ : state) {
+    const CoreTimings t = timeCoreOperations(o);
+    state.counters["dense_ms"] = t.gain_ms_per_frame_dense;
+    state.counters["reference_ms"] = t.gain_ms_per_frame_reference;
+    state.counters["speedup"] = t.gain_speedup;
+    state.counters["ns_step_dense"] = t.ns_per_voxel_step_dense;
+    state.counters["ns_step_reference"] = t.ns_per_voxel_step_reference;
+    std::printf("gain speedup dense vs octomap reference: %.1fx (%.3f ms vs %.3f ms per frame)\n",
+                t.gain_speedup, t.gain_ms_per_frame_dense, t.gain_ms_per_frame_reference);
+  }
+}
+BENCHMARK(BM_FrameGainSpeedup)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+std::vector<Eigen::Matrix3d> ciInputs() {
+  const double f = CameraOptions{}.modelFocalPx();
+  const Eigen::Vector3d x(0, 0, 0);
+  return {pairInformation(x, {10, 0, 8}, {9, 3, 8}, 1.0, f, 1e7), pairInformation(x, {0, 10, 8}, {-4, 9, 8}, 1.0, f, 1e7),
+          pairInformation(x, {-10, 0, 8}, {-9, -4, 8}, 1.0, f, 1e7),
+          pairInformation(x, {0, -10, 8}, {5, -9, 8}, 1.0, f, 1e7)};
+}
+
+void BM_CiClosedForm(benchmark::State& state) {
+  const auto in = ciInputs();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(closedFormCiWeight(in[k & 3], in[(k + 1) & 3]));
+    ++k;
+  }
+}
+BENCHMARK(BM_CiClosedForm);
+
+void BM_CiSequentialSeed(benchmark::State& state) {
+  const auto in = ciInputs();
+  for (auto _ : state) benchmark::DoNotOptimize(fuseSequentialClosedFormInfo(in).trace);
+}
+BENCHMARK(BM_CiSequentialSeed);
+
+void BM_CiCeres(benchmark::State& state) {
+  const auto in = ciInputs();
+  bool refined = false;
+  for (auto _ : state) {
+    const CiResult r = fuseCovarianceIntersectionInfo(in);
+    refined = r.refined;
+    benchmark::DoNotOptimize(r.trace);
+  }
+  state.SetLabel(refined ? "refined by Ceres" : "seed kept");
+}
+BENCHMARK(BM_CiCeres)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace vantage
+
+BENCHMARK_MAIN();

@@ -1,0 +1,233 @@
+#include "core/gain_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+#include "core/gain_policies.h"
+#include "core/gain_walk.h"
+
+namespace vantage {
+
+std::uint32_t GainScratch::beginFrame(std::int64_t n) {
+  if (static_cast<std::int64_t>(visited.size()) != n) {
+    visited.assign(static_cast<std::size_t>(n), 0);
+    stamp = 0;
+  }
+  if (++stamp == 0) {
+    std::fill(visited.begin(), visited.end(), 0);
+    stamp = 1;
+  }
+  return stamp;
+}
+
+const std::uint8_t* GainScratch::freeDistance(const VoxelGrid& g) {
+  if (free_distance_grid == g.instanceId() && free_distance_revision == g.stateRevision() &&
+      static_cast<std::int64_t>(free_distance.size()) == g.size())
+    return free_distance.data();
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  free_distance.resize(static_cast<std::size_t>(g.size()));
+  const std::uint8_t* st = g.stateArray().data();
+  std::uint8_t* d = free_distance.data();
+  for (std::int64_t i = 0; i < g.size(); ++i)
+    d[i] = st[i] == static_cast<std::uint8_t>(VoxelState::Free) ? 255 : 0;
+  // Two-pass chamfer with unit weights over the 26-neighbourhood: exact Chebyshev distance.
+  auto pass = [&](int sgn) {
+    const int z0 = sgn > 0 ? 0 : nz - 1, y0 = sgn > 0 ? 0 : ny - 1, x0 = sgn > 0 ? 0 : nx - 1;
+    for (int z = z0; z >= 0 && z < nz; z += sgn)
+      for (int y = y0; y >= 0 && y < ny; y += sgn)
+        for (int x = x0; x >= 0 && x < nx; x += sgn) {
+          const std::int64_t i = g.index(x, y, z);
+          int best = d[i];
+          if (best == 0) continue;
+          for (int dz = -1; dz <= 0; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx) {
+                if (dz == 0 && (dy > 0 || (dy == 0 && dx >= 0))) continue;  // causal half only
+                const int xx = x + sgn * dx, yy = y + sgn * dy, zz = z + sgn * dz;
+                if (xx < 0 || yy < 0 || zz < 0 || xx >= nx || yy >= ny || zz >= nz) continue;
+                best = std::min(best, d[g.index(xx, yy, zz)] + 1);
+              }
+          d[i] = static_cast<std::uint8_t>(best);
+        }
+  };
+  pass(+1);
+  pass(-1);
+  free_distance_grid = g.instanceId();
+  free_distance_revision = g.stateRevision();
+  return free_distance.data();
+}
+
+std::vector<Eigen::Vector3d> gainRayDirections(int rays_per_axis, double fov_deg) {
+  const int r = std::max(1, rays_per_axis);
+  const double f = 0.5 * r / std::tan(0.5 * degToRad(fov_deg));
+  std::vector<Eigen::Vector3d> rays;
+  rays.reserve(static_cast<std::size_t>(r) * r);
+  for (int row = 0; row < r; ++row)
+    for (int col = 0; col < r; ++col)
+      rays.push_back(Eigen::Vector3d((col + 0.5 - 0.5 * r) / f, (row + 0.5 - 0.5 * r) / f, 1.0).normalized());
+  return rays;
+}
+
+namespace {
+
+// A voxel of the dense grid as a policy sample (gain_policies.h); all but the state is lazy.
+struct DenseSample {
+  const VoxelGrid* g = nullptr;
+  std::uint32_t* visited = nullptr;
+  std::uint32_t stamp = 0;
+  const Eigen::Vector3d* shift = nullptr;
+  double res = 0.5;
+  std::int64_t i = 0;
+  int key[3] = {0, 0, 0};
+  VoxelState st = VoxelState::Unknown;
+
+  VoxelState state() const { return st; }
+  float logOdds() const { return g->logOddsArray()[static_cast<std::size_t>(i)]; }
+  bool firstVisit() {
+    if (visited[i] == stamp) return false;
+    visited[i] = stamp;
+    return true;
+  }
+  Eigen::Vector3d center() const {
+    return Eigen::Vector3d((key[0] + 0.5) * res, (key[1] + 0.5) * res, (key[2] + 0.5) * res) + *shift;
+  }
+  std::int32_t slotOf() const { return st == VoxelState::Occupied ? g->slot(i) : -1; }
+  const double* cov6() const {
+    const std::int32_t s = slotOf();
+    return s < 0 ? nullptr : g->covarianceArray().data() + 6 * static_cast<std::size_t>(s);
+  }
+  const Eigen::Vector3f* views() const {
+    const std::int32_t s = slotOf();
+    return s < 0 ? nullptr : g->viewArray().data() + static_cast<std::size_t>(s) * g->maxViews();
+  }
+  int numViews() const {
+    const std::int32_t s = slotOf();
+    return s < 0 ? 0 : g->numViews(s);
+  }
+};
+
+template <class Policy>
+double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vector<Eigen::Vector3d>& rays,
+                      double r_max, const Pose& view, GainScratch& scratch) {
+  const detail::DdaFrame f(g);
+  const std::uint32_t stamp = scratch.beginFrame(g.size());
+  const std::uint8_t* state = g.stateArray().data();
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const int ox = f.key_offset.x(), oy = f.key_offset.y(), oz = f.key_offset.z();
+  const Eigen::Matrix3d R = rotationWorldCamera(view.yaw_rad, view.pitch_rad);
+  const Eigen::Vector3f o = f.toFrame(view.position_m);
+  const float range = static_cast<float>(r_max);
+  typename Policy::Frame frame;
+  frame.view_m = view.position_m;
+  std::int64_t steps = 0;
+  constexpr bool kSkipFree = std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value;
+  const std::uint8_t* free_distance = kSkipFree ? scratch.freeDistance(g) : nullptr;
+  DenseSample s;
+  s.g = &g;
+  s.visited = scratch.visited.data();
+  s.stamp = stamp;
+  s.shift = &f.shift_m;
+  s.res = f.res;
+  for (const auto& d : rays) {
+    const Eigen::Vector3f dir = (R * d).cast<float>();
+    const Eigen::Vector3f e = o + dir * range;
+    typename Policy::Ray ray;
+    policy.beginRay(ray);
+    bool entered = false;
+    auto visit = [&](int kx, int ky, int kz) {
+      const int ix = kx - ox, iy = ky - oy, iz = kz - oz;
+      if (static_cast<unsigned>(ix) >= static_cast<unsigned>(nx) ||
+          static_cast<unsigned>(iy) >= static_cast<unsigned>(ny) ||
+          static_cast<unsigned>(iz) >= static_cast<unsigned>(nz))
+        return !entered;
+      entered = true;
+      ++steps;
+      s.i = ix + static_cast<std::int64_t>(nx) * (iy + static_cast<std::int64_t>(ny) * iz);
+      s.st = static_cast<VoxelState>(state[s.i]);
+      s.key[0] = kx;
+      s.key[1] = ky;
+      s.key[2] = kz;
+      return policy.visit(s, ray, frame);
+    };
+    if constexpr (kSkipFree) {
+      detail::walkOctoRaySkipping(f, o, e, [&](int kx, int ky, int kz) {
+        const int ix = kx - ox, iy = ky - oy, iz = kz - oz;
+        if (static_cast<unsigned>(ix) < static_cast<unsigned>(nx) &&
+            static_cast<unsigned>(iy) < static_cast<unsigned>(ny) &&
+            static_cast<unsigned>(iz) < static_cast<unsigned>(nz)) {
+          const std::int64_t i = ix + static_cast<std::int64_t>(nx) * (iy + static_cast<std::int64_t>(ny) * iz);
+          const int dist = free_distance[i];
+          if (dist >= 4) {  // free, and free around: no gain, jump (MODEL 5: free voxels add nothing)
+            entered = true;
+            ++steps;
+            return dist;
+          }
+        }
+        return visit(kx, ky, kz) ? 0 : -1;
+      });
+    } else {
+      detail::walkOctoRay(f, o, e, visit);
+    }
+    policy.endRay(ray, frame);
+  }
+  scratch.voxel_steps += steps;
+  return policy.value(frame);
+}
+
+template <class Policy>
+class DenseGainModel final : public GainModel {
+ public:
+  DenseGainModel(const char* name, bool baseline, Policy policy, std::vector<Eigen::Vector3d> rays,
+                 double r_max)
+      : name_(name), baseline_(baseline), policy_(policy), rays_(std::move(rays)), r_max_(r_max) {}
+  const char* name() const override { return name_; }
+  bool isBaseline() const override { return baseline_; }
+  double frameGain(const VoxelGrid& grid, const Pose& view, GainScratch& scratch) const override {
+    return denseFrameGain(grid, policy_, rays_, r_max_, view, scratch);
+  }
+  double expectedGain(const VoxelGrid& grid, const std::vector<Pose>& views,
+                      GainScratch& scratch) const override {
+    double sum = 0;
+    for (const auto& v : views) sum += denseFrameGain(grid, policy_, rays_, r_max_, v, scratch);
+    return sum;
+  }
+
+ private:
+  const char* name_;
+  bool baseline_;
+  Policy policy_;
+  std::vector<Eigen::Vector3d> rays_;
+  double r_max_;
+};
+
+}  // namespace
+
+std::unique_ptr<GainModel> makeGainModel(const GainOptions& gain, const CameraOptions& camera,
+                                         const MapOptions& map) {
+  gain.validate();
+  camera.validate();
+  map.validate();
+  detail::PolicyParams p;
+  p.sigma_img_px = camera.sigma_img_px;
+  p.focal_px = camera.modelFocalPx();
+  p.sigma_max_sq = map.sigma_max_sq_m2;
+  p.min_visibility = gain.min_visibility;
+  p.unknown_occupancy = gain.unknown_occupancy;
+  p.proximity_max_distance_m = gain.proximity_max_distance_m;
+  p.num_rays = gain.rays_per_axis * gain.rays_per_axis;
+  std::unique_ptr<GainModel> model;
+  const char* name = nullptr;
+  for (const auto& n : gainModelNames())
+    if (n == gain.model) name = n.c_str();
+  detail::withPolicy(gain.model, p, [&](auto policy) {
+    using P = decltype(policy);
+    model = std::make_unique<DenseGainModel<P>>(name, gain.model != "expected_uncertainty", policy,
+                                                gainRayDirections(gain.rays_per_axis, camera.fov_deg),
+                                                camera.max_range_m);
+  });
+  if (!model) failOption("gain.model", gain.model, "has no implementation");
+  return model;
+}
+
+}  // namespace vantage

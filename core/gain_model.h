@@ -1,0 +1,57 @@
+#pragma once
+// Information gain of predicted views (MODEL.md sections 5 and 9): the paper's expected
+// uncertainty reduction and the baselines of Isler et al., behind one interface chosen by name.
+// Rays: an R x R grid over the full field of view of a Pose (camera.h convention), walked with
+// Amanatides-Woo on the dense grid inside the box up to the sensor range. Gains in nats (the
+// paper's) or in the baselines' own units.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/camera.h"
+#include "core/gain_options.h"
+#include "core/voxel_grid.h"
+
+namespace vantage {
+
+// Per-thread scratch of the gain engine: a visited stamp per voxel so that a voxel counts once
+// per frame. Sized on first use; no allocation per call afterwards.
+struct GainScratch {
+  std::vector<std::uint32_t> visited;
+  std::uint32_t stamp = 0;
+  std::int64_t voxel_steps = 0;  // voxels fed to the gain logic since construction (statistics)
+  // Starts a frame over n voxels and returns its stamp.
+  std::uint32_t beginFrame(std::int64_t n);
+  // Chebyshev distance (voxels, capped at 255) from each voxel to the nearest non-free voxel of
+  // `grid` (0 for non-free), recomputed when the grid object or its states changed. The paper's
+  // gain uses it to skip free space (same value, fewer steps).
+  const std::uint8_t* freeDistance(const VoxelGrid& grid);
+  std::vector<std::uint8_t> free_distance;
+  std::uint64_t free_distance_grid = 0, free_distance_revision = 0;
+};
+
+class GainModel {
+ public:
+  virtual ~GainModel() = default;
+  virtual const char* name() const = 0;
+  // Sum of frame gains of `views` against `grid` (MODEL 5 / 9), one virtual call per candidate.
+  virtual double expectedGain(const VoxelGrid& grid, const std::vector<Pose>& views,
+                              GainScratch& scratch) const = 0;
+  // Gain of one frame.
+  virtual double frameGain(const VoxelGrid& grid, const Pose& view, GainScratch& scratch) const = 0;
+  // true for the baselines: utility = gain normalised over the candidates, no cost (MODEL 9).
+  virtual bool isBaseline() const = 0;
+};
+
+// ConfigError when an option breaks its rule; an unknown model name lists the valid names.
+std::unique_ptr<GainModel> makeGainModel(const GainOptions& gain, const CameraOptions& camera,
+                                         const MapOptions& map);
+
+// Unit ray directions in the camera frame (optical: z forward, x right, y down), row-major over
+// an R x R image with the camera's field of view (pixel centres).
+std::vector<Eigen::Vector3d> gainRayDirections(int rays_per_axis, double fov_deg);
+
+}  // namespace vantage

@@ -1,0 +1,277 @@
+#pragma once
+// Internal: the per-ray logic of every gain model (MODEL.md sections 5 and 9), written once and
+// driven by two walkers: the dense grid (gain_model.cc) and the OctoMap tree (reference_gain.cc).
+// A walker feeds each voxel of a ray, in order, as a VoxelSample; a policy accumulates.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "core/covariance_intersection.h"
+#include "core/depth_uncertainty.h"
+#include "core/voxel_grid.h"
+
+namespace vantage::detail {
+
+// A walker hands each voxel of a ray to a policy as a "sample" S with:
+//   VoxelState state() const; float logOdds() const; Eigen::Vector3d center() const;
+//   bool firstVisit();  // true the first time it is asked for this voxel in this frame (marks it)
+//   const double* cov6() const; const Eigen::Vector3f* views() const; int numViews() const;
+//   (surface data of an occupied voxel: covariance upper triangle, stored views; null / 0 if none)
+// Everything is evaluated lazily, so that free space costs only the state read.
+
+struct PolicyParams {
+  double sigma_img_px = 1.0;
+  double focal_px = 1093.8;
+  double sigma_max_sq = 1e7;
+  double min_visibility = 0.05;
+  double unknown_occupancy = 0.5;
+  double proximity_max_distance_m = 2.0;
+  int num_rays = 1;
+};
+
+template <class S>
+inline double occupancyOf(const S& s, double p_unknown) {
+  if (s.state() == VoxelState::Unknown) return p_unknown;
+  return 1.0 / (1.0 + std::exp(-static_cast<double>(s.logOdds())));
+}
+inline double entropyOf(double p) {
+  if (!(p > 0.0) || !(p < 1.0)) return 0.0;
+  return -p * std::log(p) - (1.0 - p) * std::log(1.0 - p);
+}
+enum class Band { Free, Unknown, Occupied };
+inline Band bandOf(double p) { return p < 0.2 ? Band::Free : (p > 0.8 ? Band::Occupied : Band::Unknown); }
+
+// MODEL 5: gain of an unknown voxel at range r, 1/2 ln(det(smax I) / det(Sigma_first)).
+inline double unknownVoxelGain(double range_m, const PolicyParams& p) {
+  double lat = lateralVariance(range_m, p.sigma_img_px, p.focal_px);
+  lat = std::min(std::max(lat, 1e-12), p.sigma_max_sq);
+  return std::log(p.sigma_max_sq) - std::log(lat);
+}
+
+// MODEL 5: gain of fusing the best pair estimate of a new view c_k into an occupied voxel.
+template <class S>
+inline double occupiedVoxelGain(const S& s, const Eigen::Vector3d& c_k, const PolicyParams& p) {
+  Eigen::Matrix3d A;
+  const double* c = s.cov6();
+  if (c != nullptr) {
+    Eigen::Matrix3d cov;
+    cov << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+    A = cov.inverse();
+  } else {
+    A = Eigen::Matrix3d::Identity() / p.sigma_max_sq;
+  }
+  const double det_a = A.determinant();
+  if (!(det_a > 0)) return 0.0;
+  const double log_det_a = std::log(det_a);
+  const Eigen::Vector3d x = s.center();
+  auto gainOf = [&](const Eigen::Matrix3d& B) {
+    const double w = closedFormCiWeight(A, B);
+    const double det_m = ciDeterminant(A, B, w);
+    if (!(det_m > 0)) return 0.0;
+    return std::max(0.0, 0.5 * (std::log(det_m) - log_det_a));
+  };
+  const int num_views = s.numViews();
+  const Eigen::Vector3f* views = s.views();
+  if (num_views == 0)
+    return gainOf(singleViewInformation(x, c_k, p.sigma_img_px, p.focal_px, p.sigma_max_sq));
+  double best = 0.0;
+  for (int k = 0; k < num_views; ++k)
+    best = std::max(best, gainOf(pairInformation(x, views[k].cast<double>(), c_k, p.sigma_img_px,
+                                                 p.focal_px, p.sigma_max_sq)));
+  return best;
+}
+
+// ---- expected_uncertainty (the paper's, MODEL 5) ----
+struct ExpectedUncertaintyPolicy {
+  PolicyParams p;
+  struct Ray { double p_vis = 1.0; };
+  struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
+  void beginRay(Ray& r) const { r.p_vis = 1.0; }
+  template <class S>
+  bool visit(S& s, Ray& r, Frame& f) const {
+    switch (s.state()) {
+      case VoxelState::Free:
+        return true;
+      case VoxelState::Occupied:
+        if (s.firstVisit()) f.sum += occupiedVoxelGain(s, f.view_m, p);
+        return false;
+      case VoxelState::Unknown:
+        break;
+    }
+    if (s.firstVisit()) f.sum += r.p_vis * unknownVoxelGain((s.center() - f.view_m).norm(), p);
+    r.p_vis *= 1.0 - p.unknown_occupancy;
+    return r.p_vis >= p.min_visibility;
+  }
+  void endRay(Ray&, Frame&) const {}
+  double value(const Frame& f) const { return f.sum; }
+};
+
+// ---- occlusion_aware / unobserved_voxel (Isler et al.) ----
+template <bool kUnknownOnly>
+struct VisibilityEntropyPolicy {
+  PolicyParams p;
+  struct Ray { double p_vis = 1.0; };
+  struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
+  void beginRay(Ray& r) const { r.p_vis = 1.0; }
+  template <class S>
+  bool visit(S& s, Ray& r, Frame& f) const {
+    const double occ = occupancyOf(s, p.unknown_occupancy);
+    const Band b = bandOf(occ);
+    if ((!kUnknownOnly || b == Band::Unknown) && s.firstVisit()) f.sum += r.p_vis * entropyOf(occ);
+    r.p_vis *= 1.0 - occ;
+    return b != Band::Occupied && r.p_vis >= p.min_visibility;
+  }
+  void endRay(Ray&, Frame&) const {}
+  double value(const Frame& f) const { return f.sum; }
+};
+
+// ---- rear_side_voxel ----
+struct RearSideVoxelPolicy {
+  PolicyParams p;
+  struct Ray { bool prev_unknown = false; };
+  struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
+  void beginRay(Ray& r) const { r.prev_unknown = false; }
+  template <class S>
+  bool visit(S& s, Ray& r, Frame& f) const {
+    const Band b = bandOf(occupancyOf(s, p.unknown_occupancy));
+    if (b == Band::Occupied) {
+      if (r.prev_unknown && s.firstVisit()) f.sum += 1.0;
+      return false;
+    }
+    r.prev_unknown = b == Band::Unknown;
+    return true;
+  }
+  void endRay(Ray&, Frame&) const {}
+  double value(const Frame& f) const { return f.sum; }
+};
+
+// ---- rear_side_entropy ----
+struct RearSideEntropyPolicy {
+  PolicyParams p;
+  struct Ray { double p_vis = 1.0, run = 0.0; };
+  struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
+  void beginRay(Ray& r) const { r = Ray{}; }
+  template <class S>
+  bool visit(S& s, Ray& r, Frame& f) const {
+    const double occ = occupancyOf(s, p.unknown_occupancy);
+    const Band b = bandOf(occ);
+    if (b == Band::Occupied) {
+      f.sum += r.run;
+      return false;
+    }
+    if (b == Band::Unknown) {
+      r.run += r.p_vis * entropyOf(occ);
+    } else {
+      r.run = 0.0;
+    }
+    r.p_vis *= 1.0 - occ;
+    return true;
+  }
+  void endRay(Ray&, Frame&) const {}
+  double value(const Frame& f) const { return f.sum; }
+};
+
+// ---- proximity_count ----
+struct ProximityCountPolicy {
+  PolicyParams p;
+  struct Ray { bool behind = false; double t_surface = 0.0; };
+  struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
+  void beginRay(Ray& r) const { r = Ray{}; }
+  template <class S>
+  bool visit(S& s, Ray& r, Frame& f) const {
+    const Band b = bandOf(occupancyOf(s, p.unknown_occupancy));
+    const double t = (s.center() - f.view_m).norm();
+    if (!r.behind) {
+      if (b == Band::Occupied) {
+        r.behind = true;
+        r.t_surface = t;
+      }
+      return true;
+    }
+    const double behind_m = t - r.t_surface;
+    if (behind_m > p.proximity_max_distance_m) return false;
+    if (b == Band::Unknown && s.firstVisit())
+      f.sum += std::max(0.0, 1.0 - behind_m / p.proximity_max_distance_m);
+    return true;
+  }
+  void endRay(Ray&, Frame&) const {}
+  double value(const Frame& f) const { return f.sum; }
+};
+
+// ---- vasquez_gomez (area factor) ----
+inline double areaFactor(double x, double a) {
+  if (x <= a) return -2.0 * x * x * x / (a * a * a) + 3.0 * x * x / (a * a);
+  const double am1 = a - 1.0;
+  return (-2.0 * x * x * x + (3.0 * a + 3.0) * x * x - 6.0 * a * x + (3.0 * a - 1.0)) / (am1 * am1 * am1);
+}
+struct VasquezGomezPolicy {
+  PolicyParams p;
+  struct Ray { bool seen_free = false; };
+  struct Frame { double occupied = 0, occplane = 0, unobserved = 0; Eigen::Vector3d view_m; };
+  void beginRay(Ray& r) const { r.seen_free = false; }
+  template <class S>
+  bool visit(S& s, Ray& r, Frame& f) const {
+    const Band b = bandOf(occupancyOf(s, p.unknown_occupancy));
+    if (b == Band::Free) {
+      r.seen_free = true;
+      return true;
+    }
+    if (b == Band::Occupied) {
+      f.occupied += 1;
+    } else if (r.seen_free) {
+      f.occplane += 1;
+    } else {
+      f.unobserved += 1;
+    }
+    return false;
+  }
+  void endRay(Ray&, Frame&) const {}
+  double value(const Frame& f) const {
+    const double n = p.num_rays;
+    return areaFactor(f.occupied / n, 0.2) + areaFactor(f.occplane / n, 0.8);
+  }
+};
+
+// ---- average_entropy ----
+struct AverageEntropyPolicy {
+  PolicyParams p;
+  struct Ray { double h = 0.0; int n = 0; };
+  struct Frame { double sum = 0.0; int rays = 0; Eigen::Vector3d view_m; };
+  void beginRay(Ray& r) const { r = Ray{}; }
+  template <class S>
+  bool visit(S& s, Ray& r, Frame& f) const {
+    const double occ = occupancyOf(s, p.unknown_occupancy);
+    r.h += entropyOf(occ);
+    r.n += 1;
+    if (bandOf(occ) == Band::Occupied) {
+      f.sum += r.h / r.n;
+      f.rays += 1;
+      return false;
+    }
+    return true;
+  }
+  void endRay(Ray&, Frame&) const {}
+  double value(const Frame& f) const { return f.rays > 0 ? f.sum / f.rays : 0.0; }
+};
+
+// Calls fn(policy) with the policy of `model` (a name of gainModelNames()); returns false when
+// the name is unknown.
+template <class Fn>
+bool withPolicy(const std::string& model, const PolicyParams& p, Fn&& fn) {
+  if (model == "expected_uncertainty") { fn(ExpectedUncertaintyPolicy{p}); return true; }
+  if (model == "occlusion_aware") { fn(VisibilityEntropyPolicy<false>{p}); return true; }
+  if (model == "unobserved_voxel") { fn(VisibilityEntropyPolicy<true>{p}); return true; }
+  if (model == "rear_side_voxel") { fn(RearSideVoxelPolicy{p}); return true; }
+  if (model == "rear_side_entropy") { fn(RearSideEntropyPolicy{p}); return true; }
+  if (model == "proximity_count") { fn(ProximityCountPolicy{p}); return true; }
+  if (model == "vasquez_gomez") { fn(VasquezGomezPolicy{p}); return true; }
+  if (model == "average_entropy") { fn(AverageEntropyPolicy{p}); return true; }
+  return false;
+}
+
+}  // namespace vantage::detail

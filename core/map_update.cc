@@ -1,0 +1,224 @@
+#include "core/map_update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/covariance_intersection.h"
+#include "core/depth_uncertainty.h"
+#include "core/error.h"
+#include "core/gain_walk.h"
+
+namespace vantage {
+
+namespace {
+
+constexpr int kKeyBias = 1 << 20;
+
+std::uint64_t packKey(const Eigen::Vector3i& k) {
+  return (static_cast<std::uint64_t>(k.x() + kKeyBias) << 42) |
+         (static_cast<std::uint64_t>(k.y() + kKeyBias) << 21) |
+         static_cast<std::uint64_t>(k.z() + kKeyBias);
+}
+Eigen::Vector3i unpackKey(std::uint64_t p) {
+  const std::uint64_t m = (1u << 21) - 1;
+  return {static_cast<int>((p >> 42) & m) - kKeyBias, static_cast<int>((p >> 21) & m) - kKeyBias,
+          static_cast<int>(p & m) - kKeyBias};
+}
+
+void requireFiniteValue(const char* what, double v) {
+  if (!std::isfinite(v)) throw InputError(std::string("depth frame: ") + what + " = " + formatValue(v) +
+                                          ": must be a finite number");
+}
+
+}  // namespace
+
+MapUpdater::MapUpdater(const MapOptions& map, const CameraOptions& camera)
+    : map_(map), camera_(camera) {
+  map_.validate();
+  camera_.validate();
+  focal_px_ = camera_.modelFocalPx();
+  hit_log_odds_ = logit(map_.prob_hit);
+  miss_log_odds_ = logit(map_.prob_miss);
+  clamp_min_ = logit(map_.clamp_min);
+  clamp_max_ = logit(map_.clamp_max);
+}
+
+void MapUpdater::integrate(VoxelGrid& grid, const DepthFrame& frame) {
+  if (frame.width <= 0 || frame.height <= 0)
+    throw InputError("depth frame: size " + std::to_string(frame.width) + " x " +
+                     std::to_string(frame.height) + ": both must be > 0");
+  const std::size_t n = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+  if (frame.depth_m.size() != n)
+    throw InputError("depth frame: " + std::to_string(frame.depth_m.size()) + " depth values for " +
+                     std::to_string(frame.width) + " x " + std::to_string(frame.height) + " pixels");
+  requireFiniteValue("fx_px", frame.fx_px);
+  requireFiniteValue("fy_px", frame.fy_px);
+  requireFiniteValue("cx_px", frame.cx_px);
+  requireFiniteValue("cy_px", frame.cy_px);
+  if (!(frame.fx_px > 0) || !(frame.fy_px > 0))
+    throw InputError("depth frame: focal lengths " + formatValue(frame.fx_px) + ", " +
+                     formatValue(frame.fy_px) + " px: must be > 0");
+  if (!frame.T_world_camera.matrix().allFinite())
+    throw InputError("depth frame: T_world_camera must be finite");
+  if (!(frame.max_range_m > 0) || !std::isfinite(frame.max_range_m))
+    throw InputError("depth frame: max_range_m = " + formatValue(frame.max_range_m) + ": must be > 0");
+
+  const Eigen::Matrix3d R = frame.T_world_camera.linear();
+  const Eigen::Vector3d t = frame.T_world_camera.translation();
+  points_.clear();
+  points_.reserve(n);
+  for (int row = 0; row < frame.height; ++row) {
+    const double y = (row + 0.5 - frame.cy_px) / frame.fy_px;
+    for (int col = 0; col < frame.width; ++col) {
+      const float z = frame.depth_m[static_cast<std::size_t>(row) * frame.width + col];
+      if (!(z > 0.0f) || !std::isfinite(z)) continue;
+      const double x = (col + 0.5 - frame.cx_px) / frame.fx_px;
+      points_.push_back((R * Eigen::Vector3d(x * z, y * z, z) + t).cast<float>());
+    }
+  }
+  integratePoints(grid, t, frame.max_range_m);
+}
+
+void MapUpdater::integrate(VoxelGrid& grid, const PointCloudFrame& cloud) {
+  if (!cloud.origin_m.allFinite())
+    throw InputError("point cloud: origin_m = " + formatValue(cloud.origin_m) + ": must be finite");
+  if (!(cloud.max_range_m > 0) || !std::isfinite(cloud.max_range_m))
+    throw InputError("point cloud: max_range_m = " + formatValue(cloud.max_range_m) + ": must be > 0");
+  points_.clear();
+  points_.reserve(cloud.points_m.size());
+  for (const auto& p : cloud.points_m)
+    if (p.allFinite()) points_.push_back(p);
+  integratePoints(grid, cloud.origin_m, cloud.max_range_m);
+}
+
+void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_m, double max_range_m) {
+  stats_ = IntegrationStats{};
+  const std::size_t nvox = static_cast<std::size_t>(grid.size());
+  if (endpoint_stamp_.size() != nvox) {
+    endpoint_stamp_.assign(nvox, 0);
+    free_stamp_.assign(nvox, 0);
+    occupied_stamp_.assign(nvox, 0);
+    frame_stamp_ = 0;
+  }
+  if (++frame_stamp_ == 0) {
+    std::fill(endpoint_stamp_.begin(), endpoint_stamp_.end(), 0);
+    std::fill(free_stamp_.begin(), free_stamp_.end(), 0);
+    std::fill(occupied_stamp_.begin(), occupied_stamp_.end(), 0);
+    frame_stamp_ = 1;
+  }
+  const std::uint32_t stamp = frame_stamp_;
+  const detail::DdaFrame f(grid);
+  const Eigen::Vector3i dims = grid.dims();
+  auto gridIndex = [&](int kx, int ky, int kz) -> std::int64_t {
+    const int ix = kx - f.key_offset.x(), iy = ky - f.key_offset.y(), iz = kz - f.key_offset.z();
+    if (ix < 0 || iy < 0 || iz < 0 || ix >= dims.x() || iy >= dims.y() || iz >= dims.z()) return -1;
+    return grid.index(ix, iy, iz);
+  };
+
+  // 1. Discretise end points (OcTree::computeDiscreteUpdate), keeping first-seen order.
+  endpoint_keys_.clear();
+  outside_keys_.clear();
+  for (const auto& p : points_) {
+    const Eigen::Vector3f q = f.aligned ? p : f.toFrame(p.cast<double>());
+    const Eigen::Vector3i k(f.keyOf(q.x()), f.keyOf(q.y()), f.keyOf(q.z()));
+    const std::int64_t i = gridIndex(k.x(), k.y(), k.z());
+    if (i >= 0) {
+      if (endpoint_stamp_[i] == stamp) continue;
+      endpoint_stamp_[i] = stamp;
+      endpoint_keys_.push_back(k);
+    } else {
+      outside_keys_.push_back(packKey(k));
+    }
+  }
+  std::sort(outside_keys_.begin(), outside_keys_.end());
+  outside_keys_.erase(std::unique(outside_keys_.begin(), outside_keys_.end()), outside_keys_.end());
+  for (std::uint64_t p : outside_keys_) endpoint_keys_.push_back(unpackKey(p));
+  stats_.endpoints = static_cast<std::int64_t>(endpoint_keys_.size());
+
+  // 2. Rays (OcTree::computeUpdate without a bounding box).
+  free_list_.clear();
+  occupied_list_.clear();
+  const Eigen::Vector3f o = f.toFrame(origin_m);
+  auto markFree = [&](int kx, int ky, int kz) {
+    const std::int64_t i = gridIndex(kx, ky, kz);
+    if (i >= 0 && free_stamp_[i] != stamp) {
+      free_stamp_[i] = stamp;
+      free_list_.push_back(i);
+    }
+    return true;
+  };
+  for (const auto& k : endpoint_keys_) {
+    const Eigen::Vector3f c(static_cast<float>(f.keyToCoord(k.x())), static_cast<float>(f.keyToCoord(k.y())),
+                            static_cast<float>(f.keyToCoord(k.z())));
+    const Eigen::Vector3f d = c - o;
+    const double range = std::sqrt(static_cast<double>(d.x() * d.x() + d.y() * d.y() + d.z() * d.z()));
+    if (range <= max_range_m) {
+      detail::walkOctoRay(f, o, c, markFree);
+      const std::int64_t i = gridIndex(k.x(), k.y(), k.z());
+      if (i >= 0 && occupied_stamp_[i] != stamp) {
+        occupied_stamp_[i] = stamp;
+        occupied_list_.push_back(i);
+      }
+    } else {
+      Eigen::Vector3f dir = d;
+      if (range > 0) dir /= static_cast<float>(range);
+      const Eigen::Vector3f new_end = o + dir * static_cast<float>(max_range_m);
+      detail::walkOctoRay(f, o, new_end, markFree);
+    }
+  }
+
+  // 3. Log-odds updates, each voxel once; occupied wins over free.
+  for (std::int64_t i : free_list_) {
+    if (occupied_stamp_[i] == stamp) continue;
+    float l = grid.logOdds(i);
+    if (grid.state(i) != VoxelState::Unknown && l <= clamp_min_) continue;
+    l += miss_log_odds_;
+    if (l < clamp_min_) l = clamp_min_;
+    if (l > clamp_max_) l = clamp_max_;
+    grid.setLogOdds(i, l);
+    ++stats_.free_updates;
+  }
+  for (std::int64_t i : occupied_list_) {
+    float l = grid.logOdds(i);
+    if (!(grid.state(i) != VoxelState::Unknown && l >= clamp_max_)) {
+      l += hit_log_odds_;
+      if (l < clamp_min_) l = clamp_min_;
+      if (l > clamp_max_) l = clamp_max_;
+      grid.setLogOdds(i, l);
+    }
+    ++stats_.occupied_updates;
+  }
+
+  // 4. Surface estimates of the voxels hit and occupied.
+  for (std::int64_t i : occupied_list_)
+    if (grid.state(i) == VoxelState::Occupied) updateSurface(grid, i, origin_m);
+}
+
+void MapUpdater::updateSurface(VoxelGrid& grid, std::int64_t i, const Eigen::Vector3d& c_k) {
+  const std::int32_t s = grid.ensureSlot(i);
+  const Eigen::Vector3d x = grid.center(i);
+  const int nv = grid.numViews(s);
+  const double sig_img = camera_.sigma_img_px, smax = map_.sigma_max_sq_m2;
+  infos_.clear();
+  infos_.push_back(grid.covariance(s).inverse());
+  if (nv == 0) {
+    infos_.push_back(singleViewInformation(x, c_k, sig_img, focal_px_, smax));
+  } else {
+    for (int k = 0; k < nv; ++k)
+      infos_.push_back(pairInformation(x, grid.view(s, k).cast<double>(), c_k, sig_img, focal_px_, smax));
+  }
+  const CiResult r = fuseCovarianceIntersectionInfo(infos_);
+  grid.setCovariance(s, r.covariance);
+  ++stats_.surface_updates;
+  if (r.refined) ++stats_.ci_refined;
+  if (nv < grid.maxViews()) {
+    const Eigen::Vector3f c = c_k.cast<float>();
+    bool far = true;
+    for (int k = 0; k < nv && far; ++k)
+      far = (grid.view(s, k) - c).cast<double>().norm() >= grid.voxelSize();
+    if (far && grid.addView(s, c)) ++stats_.views_stored;
+  }
+}
+
+}  // namespace vantage

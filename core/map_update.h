@@ -1,0 +1,66 @@
+#pragma once
+// Integration of sensor frames into the dense map (MODEL.md sections 2-4).
+//
+// Occupancy follows octomap::OccupancyOcTreeBase::insertPointCloud(..., discretize = true) exactly:
+// end points are discretised to voxel centres, every voxel on a ray from the sensor origin to a
+// centre is free, the end voxel is occupied (occupied wins), each voxel is updated once per frame
+// with OctoMap's log-odds sensor model and clamping, and returns beyond the frame's max range
+// clear free space up to it. Then every voxel hit in this frame that is occupied gets one pair
+// estimate (Eq. 6-12, MODEL 4) per stored view (a single-view covariance when it has none), the
+// current covariance and the estimates are fused by covariance intersection (closed-form seed,
+// Ceres refinement), and the view centre is stored when at least s from the stored ones (K max).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/camera.h"
+#include "core/frame.h"
+#include "core/voxel_grid.h"
+
+namespace vantage {
+
+struct IntegrationStats {
+  std::int64_t endpoints = 0;          // distinct discretised end points
+  std::int64_t free_updates = 0;       // voxels updated as free
+  std::int64_t occupied_updates = 0;   // voxels updated as occupied
+  std::int64_t surface_updates = 0;    // covariance fusions
+  std::int64_t ci_refined = 0;         // fusions improved by the Ceres refinement
+  std::int64_t views_stored = 0;
+};
+
+class MapUpdater {
+ public:
+  // ConfigError when the options break their rules.
+  MapUpdater(const MapOptions& map, const CameraOptions& camera);
+
+  // InputError on a bad frame (sizes, non-finite intrinsics or pose, max range <= 0). Pixels with
+  // depth <= 0 or not finite are "no return" and change nothing.
+  void integrate(VoxelGrid& grid, const DepthFrame& frame);
+  // Points in the world frame; non-finite points are skipped. InputError on a bad origin/range.
+  void integrate(VoxelGrid& grid, const PointCloudFrame& cloud);
+
+  const IntegrationStats& lastStats() const { return stats_; }
+
+ private:
+  void integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_m, double max_range_m);
+  void updateSurface(VoxelGrid& grid, std::int64_t i, const Eigen::Vector3d& c_k);
+
+  MapOptions map_;
+  CameraOptions camera_;
+  double focal_px_;
+  float hit_log_odds_, miss_log_odds_, clamp_min_, clamp_max_;
+
+  // Scratch, reused across frames (sized to the grid on first use).
+  std::uint32_t frame_stamp_ = 0;
+  std::vector<std::uint32_t> endpoint_stamp_, free_stamp_, occupied_stamp_;
+  std::vector<Eigen::Vector3f> points_;        // world points of the current frame
+  std::vector<Eigen::Vector3i> endpoint_keys_;  // distinct end-point world keys
+  std::vector<std::uint64_t> outside_keys_;
+  std::vector<std::int64_t> free_list_, occupied_list_;
+  std::vector<Eigen::Matrix3d> infos_;
+  IntegrationStats stats_;
+};
+
+}  // namespace vantage

@@ -1,0 +1,62 @@
+#include "core/octomap_convert.h"
+
+#include <cmath>
+
+#include "core/check.h"
+#include "core/error.h"
+
+namespace vantage {
+
+namespace {
+octomap::point3d toPoint(const Eigen::Vector3d& p) {
+  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+}
+}  // namespace
+
+std::unique_ptr<octomap::OcTree> toOcTree(const VoxelGrid& grid) {
+  const MapOptions& o = grid.options();
+  auto tree = std::make_unique<octomap::OcTree>(grid.voxelSize());
+  tree->setProbHit(o.prob_hit);
+  tree->setProbMiss(o.prob_miss);
+  tree->setClampingThresMin(o.clamp_min);
+  tree->setClampingThresMax(o.clamp_max);
+  tree->setOccupancyThres(o.occupancy_threshold);
+  const std::int64_t n = grid.size();
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (grid.state(i) == VoxelState::Unknown) continue;
+    octomap::OcTreeKey key;
+    if (!tree->coordToKeyChecked(toPoint(grid.center(i)), key))
+      throw InputError("map voxel " + std::to_string(i) + " at " + formatValue(grid.center(i)) +
+                       " is outside OctoMap's coordinate range");
+    tree->setNodeValue(key, grid.logOdds(i), true);
+  }
+  tree->updateInnerOccupancy();
+  return tree;
+}
+
+void occupancyFromOcTree(const octomap::OcTree& tree, VoxelGrid& grid) {
+  if (std::abs(tree.getResolution() - grid.voxelSize()) > 1e-12 * grid.voxelSize())
+    throw InputError("octree resolution " + formatValue(tree.getResolution()) +
+                     " m differs from the map voxel size " + formatValue(grid.voxelSize()) + " m");
+  std::vector<float> log_odds(static_cast<std::size_t>(grid.size()), 0.0f);
+  std::vector<std::uint8_t> state(log_odds.size(), static_cast<std::uint8_t>(VoxelState::Unknown));
+  const float thr = grid.occupiedThresholdLogOdds();
+  for (std::int64_t i = 0; i < grid.size(); ++i) {
+    octomap::OcTreeKey key;
+    if (!tree.coordToKeyChecked(toPoint(grid.center(i)), key)) continue;
+    const octomap::OcTreeNode* node = tree.search(key);
+    if (node == nullptr) continue;
+    const float l = node->getLogOdds();
+    log_odds[i] = l;
+    state[i] = static_cast<std::uint8_t>(l > thr ? VoxelState::Occupied : VoxelState::Free);
+  }
+  std::vector<std::int64_t> slot_voxel = grid.slotVoxelArray();
+  std::vector<double> cov = grid.covarianceArray();
+  std::vector<std::uint8_t> nv = grid.numViewsArray();
+  std::vector<Eigen::Vector3f> views = grid.viewArray();
+  std::vector<Eigen::Vector3f> pts = grid.surfacePointArray();
+  grid.restore(std::move(log_odds), std::move(state), std::move(slot_voxel), std::move(cov), std::move(nv),
+               std::move(views), std::move(pts));
+}
+
+}  // namespace vantage

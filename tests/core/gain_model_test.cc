@@ -1,0 +1,193 @@
+#include "core/gain_model.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/depth_uncertainty.h"
+#include "core/error.h"
+#include "core/gain_policies.h"
+#include "core/octomap_convert.h"
+#include "core/reference_gain.h"
+#include "core/synthetic.h"
+
+namespace vantage {
+namespace {
+
+// A 3 x 3 x 3 map of 0.5 m voxels on [0, 1.5]^3, seen by one ray along +x through the middle row
+// (voxels (0,1,1), (1,1,1), (2,1,1) at ranges 1.25, 1.75, 2.25 m).
+struct HandMap {
+  MapOptions map;
+  CameraOptions camera;
+  GainOptions gain;
+  VoxelGrid grid;
+  Pose pose;
+  HandMap() : grid(makeBox(), map) {
+    gain.rays_per_axis = 1;
+    pose.position_m = Eigen::Vector3d(-1.0, 0.75, 0.75);
+    pose.yaw_rad = 0.0;
+    pose.pitch_rad = 0.0;
+  }
+  static Box makeBox() {
+    Box b;
+    b.min_m = Eigen::Vector3d::Zero();
+    b.max_m = Eigen::Vector3d::Constant(1.5);
+    return b;
+  }
+  std::int64_t row(int ix) const { return grid.index(ix, 1, 1); }
+  double gainOf(const std::string& model) {
+    gain.model = model;
+    GainScratch scratch;
+    return makeGainModel(gain, camera, map)->frameGain(grid, pose, scratch);
+  }
+};
+
+double unknownGain(double r, const CameraOptions& c, const MapOptions& m) {
+  const double lat = std::pow(r * c.sigma_img_px / c.modelFocalPx(), 2);
+  return 0.5 * std::log(std::pow(m.sigma_max_sq_m2, 3) / (m.sigma_max_sq_m2 * lat * lat));
+}
+
+TEST(GainModel, UnknownRowByHand) {
+  HandMap h;
+  const double expected = unknownGain(1.25, h.camera, h.map) + 0.5 * unknownGain(1.75, h.camera, h.map) +
+                          0.25 * unknownGain(2.25, h.camera, h.map);
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), expected, 1e-9 * expected);
+  EXPECT_NEAR(h.gainOf("occlusion_aware"), 1.75 * std::log(2.0), 1e-12);
+  EXPECT_NEAR(h.gainOf("unobserved_voxel"), 1.75 * std::log(2.0), 1e-12);
+}
+
+TEST(GainModel, VisibilityCutStopsTheRay) {
+  HandMap h;
+  h.gain.min_visibility = 0.3;  // after two unknown voxels P_vis = 0.25 < 0.3
+  const double expected = unknownGain(1.25, h.camera, h.map) + 0.5 * unknownGain(1.75, h.camera, h.map);
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), expected, 1e-9 * expected);
+}
+
+TEST(GainModel, VoxelCountsOncePerFrame) {
+  HandMap h;
+  h.camera.fov_deg = 0.01;  // (also changes the model focal length: compare like with like)
+  const double one = h.gainOf("expected_uncertainty");
+  h.gain.rays_per_axis = 2;  // four rays, all through the same three voxels
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), one, 1e-9 * one);
+  GainScratch scratch;
+  h.gain.model = "expected_uncertainty";
+  auto model = makeGainModel(h.gain, h.camera, h.map);
+  EXPECT_NEAR(model->expectedGain(h.grid, {h.pose, h.pose}, scratch), 2 * one, 1e-9 * one);
+}
+
+TEST(GainModel, OccupiedVoxelGainIsBestPairFusion) {
+  HandMap h;
+  h.grid.setLogOdds(h.row(0), logit(0.3));  // free
+  h.grid.setLogOdds(h.row(1), logit(0.7));  // occupied, covariance sigma_max^2 I
+  const std::int32_t s = h.grid.ensureSlot(h.row(1));
+  const Eigen::Vector3d ci(0.75, 0.75, 5.0);
+  h.grid.addView(s, ci.cast<float>());
+  // Independent: brute-force best CI weight of the current information and the pair estimate.
+  const Eigen::Vector3d x = h.grid.center(h.row(1));
+  const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() / h.map.sigma_max_sq_m2;
+  const Eigen::Matrix3d B = pairCovariance(x, ci, h.pose.position_m, h.camera.sigma_img_px,
+                                           h.camera.modelFocalPx(), h.map.sigma_max_sq_m2)
+                                .inverse();
+  double best = A.determinant();
+  for (int k = 0; k <= 1000; ++k) best = std::max(best, ((k / 1000.0) * A + (1 - k / 1000.0) * B).determinant());
+  const double expected = 0.5 * std::log(best / A.determinant());
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), expected, 1e-6 * expected);
+  // B dominates A here, so the gain is 1/2 ln(sigma_max^6 / (sigma_ik^2 sigma_lat^4)).
+  const double var = depthVariance(x, ci, h.pose.position_m, 1.0, h.camera.modelFocalPx(), 1e7);
+  const double lat = std::pow((x - ci).norm() / h.camera.modelFocalPx(), 2);
+  EXPECT_NEAR(expected, 0.5 * std::log(1e21 / (var * lat * lat)), 1e-6 * expected);
+}
+
+TEST(GainModel, BaselinesOnHandMaps) {
+  HandMap h;
+  h.grid.setLogOdds(h.row(1), logit(0.97));  // occupied behind one unknown voxel
+  EXPECT_DOUBLE_EQ(h.gainOf("rear_side_voxel"), 1.0);
+  EXPECT_NEAR(h.gainOf("rear_side_entropy"), std::log(2.0), 1e-12);
+  const double h97 = -0.97 * std::log(0.97) - 0.03 * std::log(0.03);
+  EXPECT_NEAR(h.gainOf("average_entropy"), 0.5 * (std::log(2.0) + h97), 1e-6);
+
+  HandMap p;
+  p.grid.setLogOdds(p.row(0), logit(0.97));  // surface first, two unknown voxels behind it
+  // behind by 0.5 m and 1.0 m with a 2 m reach: weights 0.75 + 0.5
+  EXPECT_NEAR(p.gainOf("proximity_count"), 1.25, 1e-12);
+}
+
+TEST(GainModel, AreaFactorCurve) {
+  EXPECT_DOUBLE_EQ(detail::areaFactor(0.0, 0.2), 0.0);
+  EXPECT_DOUBLE_EQ(detail::areaFactor(0.2, 0.2), 1.0);
+  EXPECT_NEAR(detail::areaFactor(1.0, 0.2), 0.0, 1e-12);
+  EXPECT_NEAR(detail::areaFactor(0.1, 0.2), 0.5, 1e-12);
+  EXPECT_NEAR(detail::areaFactor(0.8, 0.8), 1.0, 1e-12);
+  EXPECT_NEAR(detail::areaFactor(0.2 + 1e-9, 0.2), 1.0, 1e-6);  // continuous at a
+}
+
+TEST(GainModel, WrongNameListsValidNames) {
+  GainOptions g;
+  g.model = "frontier";
+  try {
+    makeGainModel(g, CameraOptions{}, MapOptions{});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "gain.model = \"frontier\": must be one of expected_uncertainty, proximity_count, "
+                 "vasquez_gomez, occlusion_aware, unobserved_voxel, rear_side_voxel, rear_side_entropy, "
+                 "average_entropy");
+    EXPECT_EQ(e.field(), "gain.model");
+  }
+}
+
+TEST(GainModel, EveryNameMakesAModel) {
+  for (const auto& n : gainModelNames()) {
+    GainOptions g;
+    g.model = n;
+    auto m = makeGainModel(g, CameraOptions{}, MapOptions{});
+    EXPECT_EQ(std::string(m->name()), n);
+    EXPECT_EQ(m->isBaseline(), n != "expected_uncertainty");
+  }
+}
+
+TEST(GainModel, DenseEqualsOctoMapReferenceForEveryModel) {
+  MapOptions map;
+  CameraOptions camera;
+  const VoxelGrid grid = makeBenchmarkState(map, camera, 48);
+  const auto tree = toOcTree(grid);
+  const ReferenceSideData side = makeReferenceSideData(grid);
+  std::vector<Pose> poses = benchmarkGainPoses();
+  poses.resize(4);
+  poses[1].position_m = Eigen::Vector3d(-20.0, 3.0, 9.0);  // outside the box
+  poses[1].yaw_rad = yawTowardsAxis(poses[1].position_m, {0.0, 0.0});
+  for (const auto& n : gainModelNames()) {
+    GainOptions g;
+    g.model = n;
+    g.rays_per_axis = 24;
+    auto dense = makeGainModel(g, camera, map);
+    ReferenceGain reference(g, camera, map);
+    GainScratch scratch;
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const double a = dense->frameGain(grid, poses[k], scratch);
+      const double b = reference.frameGain(*tree, side, poses[k]);
+      EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << n << " pose " << k;
+      if (n == "expected_uncertainty") {
+        EXPECT_GT(a, 0.0);
+      }
+    }
+  }
+}
+
+TEST(ReferenceGain, RejectsUnalignedBox) {
+  Box b;
+  b.min_m = Eigen::Vector3d(0.1, 0, 0);
+  b.max_m = Eigen::Vector3d(2.1, 2, 2);
+  VoxelGrid g(b, MapOptions{});
+  EXPECT_THROW(makeReferenceSideData(g), InputError);
+  // The dense engine works on any box.
+  GainScratch scratch;
+  Pose p;
+  p.position_m = Eigen::Vector3d(1.1, 1, 1);
+  GainOptions opt;
+  opt.rays_per_axis = 8;
+  EXPECT_GT(makeGainModel(opt, CameraOptions{}, MapOptions{})->frameGain(g, p, scratch), 0.0);
+}
+
+}  // namespace
+}  // namespace vantage

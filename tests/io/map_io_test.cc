@@ -1,0 +1,127 @@
+#include "io/map_io.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "core/error.h"
+#include "core/synthetic.h"
+
+namespace vantage::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MapIoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vantage_map_io_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  static const VoxelGrid& state() {
+    static const VoxelGrid g = makeBenchmarkState(MapOptions{}, CameraOptions{}, 32);
+    return g;
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  static void spit(const fs::path& p, const std::string& s) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out << s;
+  }
+  std::string loadError(const std::string& stem) {
+    try {
+      loadMap(stem);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+TEST_F(MapIoTest, RoundTripIsBitForBit) {
+  const std::string stem = (dir_ / "map").string();
+  ASSERT_GT(state().numSlots(), 100);
+  saveMap(state(), stem + ".vmap");
+  EXPECT_TRUE(fs::exists(stem + ".ot"));
+  EXPECT_TRUE(fs::exists(stem + ".vmap"));
+  const VoxelGrid loaded = loadMap(stem);
+  EXPECT_TRUE(loaded == state());
+  EXPECT_TRUE(loadMap(stem + ".ot") == state());
+  // The .ot is a standard OcTree (what octovis opens) with the occupancy of the map.
+  std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(stem + ".ot"));
+  auto* tree = dynamic_cast<octomap::OcTree*>(t.get());
+  ASSERT_NE(tree, nullptr);
+  std::size_t occupied = 0;
+  for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it) occupied += tree->isNodeOccupied(*it);
+  std::size_t expected = 0;
+  for (std::int64_t i = 0; i < state().size(); ++i) expected += state().state(i) == VoxelState::Occupied;
+  EXPECT_EQ(occupied, expected);
+}
+
+TEST_F(MapIoTest, KeepsPreviousCheckpoint) {
+  const std::string stem = (dir_ / "map").string();
+  saveMap(state(), stem);
+  const std::string first = slurp(stem + ".vmap");
+  VoxelGrid changed = state();
+  changed.setLogOdds(0, logit(0.3));
+  saveMap(changed, stem);
+  EXPECT_EQ(slurp(stem + ".vmap.prev"), first);
+  EXPECT_TRUE(fs::exists(stem + ".ot.prev"));
+  EXPECT_TRUE(loadMap(stem) == changed);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(MapIoTest, RejectsTruncatedFiles) {
+  const std::string stem = (dir_ / "map").string();
+  saveMap(state(), stem);
+  const std::string vmap = slurp(stem + ".vmap");
+  spit(stem + ".vmap", vmap.substr(0, vmap.size() / 2));
+  const std::string e1 = loadError(stem);
+  EXPECT_NE(e1.find(stem + ".vmap is truncated"), std::string::npos) << e1;
+  spit(stem + ".vmap", vmap.substr(0, 10));
+  EXPECT_NE(loadError(stem).find("truncated"), std::string::npos);
+  spit(stem + ".vmap", vmap);
+  const std::string ot = slurp(stem + ".ot");
+  spit(stem + ".ot", ot.substr(0, ot.size() - 100));
+  const std::string e2 = loadError(stem);
+  EXPECT_NE(e2.find(stem + ".ot has "), std::string::npos) << e2;
+  EXPECT_NE(e2.find("truncated"), std::string::npos) << e2;
+}
+
+TEST_F(MapIoTest, RejectsUnknownVersionCorruptionAndMismatchedPair) {
+  const std::string stem = (dir_ / "map").string();
+  saveMap(state(), stem);
+  std::string vmap = slurp(stem + ".vmap");
+  std::string bad = vmap;
+  bad[8] = 99;  // version field after the 8-byte magic
+  bad[9] = bad[10] = bad[11] = 0;
+  spit(stem + ".vmap", bad);
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads version 1");
+  bad = vmap;
+  bad[bad.size() / 2] ^= 0x5a;
+  spit(stem + ".vmap", bad);
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap is corrupt (checksum mismatch)");
+  spit(stem + ".vmap", vmap);
+  std::string ot = slurp(stem + ".ot");
+  ot[ot.size() - 5] ^= 0x5a;
+  spit(stem + ".ot", ot);
+  EXPECT_NE(loadError(stem).find("does not match"), std::string::npos);
+  EXPECT_NE(loadError((dir_ / "missing").string()).find("cannot open map file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vantage::io
