@@ -10,15 +10,25 @@ namespace vantage::geometry {
 struct HullOptions {
   double offset_m = 5.0;  // distance of the hull from the non-free voxels (paper 4.1)
   double alpha_m = 2.0;   // alpha_wrap_3 alpha; larger alphas cut closer than the offset
+  // Added by the geometry helper: faces of the raw wrap bridge concave creases (wall meets
+  // ground, inner corners) up to about 0.8 m beyond the offset at alpha 2. Edges whose midpoint
+  // is more than this far off the offset are split and the midpoint projected onto the offset
+  // surface along the edge normal, for a few rounds. 0 = the raw alpha wrap. The refined mesh
+  // stays closed and 2-manifold but may fold slightly where three creases meet (a building's
+  // corner on the ground); the raw wrap does not self-intersect.
+  double refine_tolerance_m = 0.2;
 
   void validate() const {
     requirePositive("hull.offset_m", offset_m);
     requirePositive("hull.alpha_m", alpha_m);
+    requireNonNegative("hull.refine_tolerance_m", refine_tolerance_m);
   }
   template <class V>
   void fields(V& v) {
     v("offset_m", offset_m, "hull distance from the non-free voxels (paper 4.1)");
     v("alpha_m", alpha_m, "alpha of CGAL alpha_wrap_3 (larger alphas cut corners)");
+    v("refine_tolerance_m", refine_tolerance_m,
+      "split hull edges whose midpoint is further than this off the offset; 0 = raw wrap");
   }
 };
 

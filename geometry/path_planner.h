@@ -1,0 +1,53 @@
+#pragma once
+// Collision-free paths between viewpoints (MODEL.md sections 6-7): the straight segment when its
+// clearance holds, else OMPL (RRTConnect + shortcutting, or RRT*) inside the flight area.
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/box.h"
+#include "core/flight_area.h"
+#include "geometry/clearance.h"
+#include "geometry/geometry_options.h"
+#include "geometry/path.h"
+
+namespace vantage::geometry {
+
+struct PathResult {
+  bool reachable = false;
+  Path path;           // from .. to when reachable, else empty
+  std::string reason;  // why not reachable ("" when reachable)
+  bool planned = false;  // true when OMPL was needed (the straight segment was blocked)
+};
+
+// Keeps a reference to `clearance` (it must outlive the planner), copies `area`. One planner per
+// thread. ConfigError for bad options or a negative clearance.
+class PathPlanner {
+ public:
+  PathPlanner(const ClearanceField& clearance, const FlightArea& area, const Box& planning_bounds,
+              const PathOptions& options, double clearance_m, std::uint64_t seed);
+
+  // A path from `from` to `to` whose every point is at least clearance_m from every non-free
+  // voxel cube, inside the flight area (altitude band and polygon) and the planning bounds.
+  // Every returned path has been re-verified densely. Deterministic: the same planner, map and
+  // query give the same path (the OMPL sampler is seeded from the seed and the query).
+  PathResult plan(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+
+  // The validity rules plan() uses, for callers and tests. Empty string = valid.
+  std::string pointProblem(const Eigen::Vector3d& p) const;
+  bool segmentValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  double checkStepM() const { return step_m_; }
+
+ private:
+  const ClearanceField& clearance_;
+  FlightArea area_;  // a copy (small)
+  Box bounds_;  // planning bounds clipped to the altitude band
+  PathOptions options_;
+  double clearance_m_;
+  std::uint64_t seed_;
+  double step_m_;
+};
+
+}  // namespace vantage::geometry

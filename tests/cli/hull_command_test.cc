@@ -1,0 +1,105 @@
+// vantage hull, run as an operator would.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/voxel_grid.h"
+#include "io/map_io.h"
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string out;  // stdout + stderr
+};
+
+Outcome runVantage(const std::string& args) {
+  const std::string cmd = std::string(VANTAGE_BINARY) + " " + args + " 2>&1 < /dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::vector<std::string> lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+TEST(HullCommand, SceneWritesHullCandidatesAndPoints) {
+  const std::string dir = testing::TempDir() + "/hull_scene";
+  const Outcome r = runVantage("hull --scene gz_house_1 --seed 3 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::vector<std::string> csv = lines(dir + "/candidates.csv");
+  ASSERT_EQ(csv.size(), 101u) << r.out;
+  EXPECT_EQ(csv[0], "x_m,y_m,z_m,yaw_deg,pitch_deg,clearance_m");
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    std::stringstream row(csv[i]);
+    std::vector<double> v;
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 6u) << csv[i];
+    EXPECT_GE(v[2], 2.0) << csv[i];         // above the minimum flight altitude
+    EXPECT_NEAR(v[4], 45.0, 1e-9);          // mount pitch
+    EXPECT_GE(v[5], 1.0) << csv[i];         // clearance
+    EXPECT_LE(std::abs(v[3]), 180.0);
+  }
+  const std::vector<std::string> points = lines(dir + "/input_points.ply");
+  ASSERT_GT(points.size(), 10u);
+  EXPECT_EQ(points[0], "ply");
+  std::ifstream hull(dir + "/hull.ply", std::ios::binary);
+  std::string magic;
+  std::getline(hull, magic);
+  EXPECT_EQ(magic, "ply");
+  // Same seed, same candidates.
+  const std::string again = testing::TempDir() + "/hull_scene_again";
+  ASSERT_EQ(runVantage("hull --scene gz_house_1 --seed 3 --out " + again).code, 0);
+  EXPECT_EQ(lines(again + "/candidates.csv"), csv);
+}
+
+TEST(HullCommand, SavedUnknownMapWrapsItsBox) {
+  vantage::Box box;
+  box.min_m = {0, 0, 0};
+  box.max_m = {6, 5, 4};
+  vantage::VoxelGrid grid(box, vantage::MapOptions{});  // unknown but for one corner voxel
+  grid.setLogOdds(grid.index(0, 0, 0), grid.occupiedThresholdLogOdds() - 1.0f);
+  const std::string stem = testing::TempDir() + "/unknown_map";
+  vantage::io::saveMap(grid, stem);
+  const std::string dir = testing::TempDir() + "/hull_map";
+  const Outcome r = runVantage("hull --map " + stem + " --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  // The outer voxel layer of a 12 x 10 x 8 grid (960 - 480 = 480) less the free corner.
+  EXPECT_NE(r.out.find("479 boundary voxels wrapped"), std::string::npos) << r.out;
+}
+
+TEST(HullCommand, BadInvocationsExitWithTheRightCode) {
+  const std::string dir = testing::TempDir() + "/hull_bad";
+  Outcome r = runVantage("hull --out " + dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("give exactly one of --map MAP and --scene NAME|FILE"), std::string::npos);
+  r = runVantage("hull --scene gz_house_1 --box 0,0,0,5,0.2,5 --out " + dir);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.out.find("vantage: error: map box is 0.2 m along y: it must be at least one voxel (0.5 m)"),
+            std::string::npos)
+      << r.out;
+  r = runVantage("hull --scene gz_house_1 --box 5,0,0,0,5,5 --out " + dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("the box is inverted or empty"), std::string::npos) << r.out;
+  r = runVantage("hull --scene gz_house_1 --alpha -1 --out " + dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("hull.alpha_m = -1: must be > 0"), std::string::npos) << r.out;
+  r = runVantage("hull --map /nonexistent/map --out " + dir);
+  EXPECT_EQ(r.code, 3);
+}
+
+}  // namespace
