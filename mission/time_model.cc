@@ -1,1 +1,0 @@
-#include "mission/time_model.h"
