@@ -1,0 +1,295 @@
+#include "io/flight_area_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/check.h"
+#include "core/error.h"
+#include "io/atomic_file.h"
+
+namespace vantage::io {
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
+      return false;
+  return true;
+}
+
+bool parseNumber(const std::string& token, double& value) {
+  if (token.empty()) return false;
+  char* end = nullptr;
+  value = std::strtod(token.c_str(), &end);
+  return end == token.c_str() + token.size() && std::isfinite(value);
+}
+
+LatLon checkedLatLon(double lat, double lon, const std::string& origin, std::size_t index) {
+  if (!(lat >= -90.0 && lat <= 90.0) || !(lon >= -180.0 && lon <= 180.0))
+    throw InputError(origin + ": vertex " + std::to_string(index) + " (lat " + formatValue(lat) +
+                     ", lon " + formatValue(lon) +
+                     ") is out of range: latitude must be in [-90, 90], longitude in [-180, 180]");
+  return {lat, lon};
+}
+
+// Position of the tag "<name" or "<prefix:name" (followed by '>', ' ' or '/') from `from`.
+std::size_t findTag(const std::string& text, const std::string& name, std::size_t from) {
+  for (std::size_t pos = text.find(name, from); pos != std::string::npos;
+       pos = text.find(name, pos + 1)) {
+    const std::size_t after = pos + name.size();
+    if (after >= text.size()) return std::string::npos;
+    const char next = text[after];
+    if (next != '>' && next != '/' && !std::isspace(static_cast<unsigned char>(next))) continue;
+    std::size_t lt = pos;
+    while (lt > 0 && (std::isalnum(static_cast<unsigned char>(text[lt - 1])) || text[lt - 1] == ':' ||
+                      text[lt - 1] == '_' || text[lt - 1] == '-'))
+      --lt;
+    if (lt > 0 && text[lt - 1] == '<') {
+      const std::string prefix = text.substr(lt, pos - lt);
+      if (prefix.empty() || prefix.back() == ':') return lt - 1;
+    }
+  }
+  return std::string::npos;
+}
+
+std::vector<LatLon> ringFromJson(const nlohmann::json& ring, const std::string& origin) {
+  if (!ring.is_array()) throw InputError(origin + ": polygon ring is not an array of positions");
+  std::vector<LatLon> out;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const nlohmann::json& p = ring[i];
+    if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError(origin + ": position " + std::to_string(i) +
+                       " of the polygon ring is not [longitude, latitude]");
+    out.push_back(checkedLatLon(p[1].get<double>(), p[0].get<double>(), origin, i));
+  }
+  return out;
+}
+
+// Depth-first search for the first Polygon / MultiPolygon geometry.
+bool findGeoJsonRing(const nlohmann::json& j, const std::string& origin, std::vector<LatLon>& out) {
+  if (!j.is_object()) return false;
+  const auto type = j.find("type");
+  if (type == j.end() || !type->is_string()) return false;
+  const std::string t = type->get<std::string>();
+  if (t == "FeatureCollection") {
+    const auto features = j.find("features");
+    if (features == j.end() || !features->is_array()) return false;
+    for (const auto& f : *features)
+      if (findGeoJsonRing(f, origin, out)) return true;
+    return false;
+  }
+  if (t == "Feature") {
+    const auto g = j.find("geometry");
+    return g != j.end() && findGeoJsonRing(*g, origin, out);
+  }
+  if (t == "GeometryCollection") {
+    const auto gs = j.find("geometries");
+    if (gs == j.end() || !gs->is_array()) return false;
+    for (const auto& g : *gs)
+      if (findGeoJsonRing(g, origin, out)) return true;
+    return false;
+  }
+  const auto coords = j.find("coordinates");
+  if (t == "Polygon") {
+    if (coords == j.end() || !coords->is_array() || coords->empty())
+      throw InputError(origin + ": Polygon has no coordinates");
+    out = ringFromJson((*coords)[0], origin);
+    return true;
+  }
+  if (t == "MultiPolygon") {
+    if (coords == j.end() || !coords->is_array() || coords->empty() || !(*coords)[0].is_array() ||
+        (*coords)[0].empty())
+      throw InputError(origin + ": MultiPolygon has no coordinates");
+    out = ringFromJson((*coords)[0][0], origin);
+    return true;
+  }
+  return false;
+}
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+bool onSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
+         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+}
+
+// Closed segments ab and cd share a point.
+bool segmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                       const Eigen::Vector2d& d) {
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
+  if (d1 == 0 && onSegment(c, d, a)) return true;
+  if (d2 == 0 && onSegment(c, d, b)) return true;
+  if (d3 == 0 && onSegment(a, b, c)) return true;
+  if (d4 == 0 && onSegment(a, b, d)) return true;
+  return false;
+}
+
+}  // namespace
+
+std::vector<LatLon> parseLatLonList(const std::string& text, const std::string& origin) {
+  std::string s = text;
+  for (char& c : s)
+    if (c == ';' || c == '\n' || c == '\r' || c == '\t') c = ' ';
+  std::istringstream in(s);
+  std::vector<LatLon> out;
+  std::string token;
+  while (in >> token) {
+    const std::size_t comma = token.find(',');
+    double lat = 0, lon = 0;
+    if (comma == std::string::npos || !parseNumber(token.substr(0, comma), lat) ||
+        !parseNumber(token.substr(comma + 1), lon))
+      throw InputError(origin + ": vertex " + std::to_string(out.size()) + " \"" + token +
+                       "\" is not \"latitude,longitude\" in degrees");
+    out.push_back(checkedLatLon(lat, lon, origin, out.size()));
+  }
+  return out;
+}
+
+std::vector<LatLon> parseKmlPolygon(const std::string& text, const std::string& origin) {
+  std::size_t start = findTag(text, "Polygon", 0);
+  if (start == std::string::npos) start = findTag(text, "LinearRing", 0);
+  if (start == std::string::npos)
+    throw InputError(origin + ": no <Polygon> or <LinearRing> found: draw the flight area as a "
+                              "polygon (Google Earth: Add > Polygon)");
+  const std::size_t open = findTag(text, "coordinates", start);
+  if (open == std::string::npos)
+    throw InputError(origin + ": the polygon has no <coordinates>");
+  const std::size_t body = text.find('>', open);
+  const std::size_t close = text.find("</", body == std::string::npos ? open : body);
+  if (body == std::string::npos || close == std::string::npos)
+    throw InputError(origin + ": unterminated <coordinates> element");
+  std::istringstream in(text.substr(body + 1, close - body - 1));
+  std::vector<LatLon> out;
+  std::string tuple;
+  while (in >> tuple) {
+    double lon = 0, lat = 0;
+    const std::size_t c1 = tuple.find(',');
+    const std::size_t c2 = c1 == std::string::npos ? c1 : tuple.find(',', c1 + 1);
+    if (c1 == std::string::npos || !parseNumber(tuple.substr(0, c1), lon) ||
+        !parseNumber(tuple.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1),
+                     lat))
+      throw InputError(origin + ": coordinate tuple " + std::to_string(out.size()) + " \"" + tuple +
+                       "\" is not \"longitude,latitude[,altitude]\"");
+    out.push_back(checkedLatLon(lat, lon, origin, out.size()));
+  }
+  return out;
+}
+
+std::vector<LatLon> parseGeoJsonPolygon(const std::string& text, const std::string& origin) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(origin + ": not valid JSON: " + e.what());
+  }
+  std::vector<LatLon> out;
+  if (!findGeoJsonRing(j, origin, out))
+    throw InputError(origin + ": no Polygon or MultiPolygon geometry found");
+  return out;
+}
+
+std::vector<LatLon> readPolygonFile(const std::string& path) {
+  const std::string text = readFile(path);
+  if (endsWith(path, ".kml")) return parseKmlPolygon(text, path);
+  if (endsWith(path, ".geojson") || endsWith(path, ".json")) return parseGeoJsonPolygon(text, path);
+  throw InputError(path + ": unknown polygon file type: use .kml, .geojson or .json");
+}
+
+std::vector<LatLon> readPolygonSpec(const std::string& spec) {
+  std::error_code ec;
+  if (endsWith(spec, ".kml") || endsWith(spec, ".geojson") || endsWith(spec, ".json") ||
+      std::filesystem::is_regular_file(spec, ec))
+    return readPolygonFile(spec);
+  return parseLatLonList(spec, "flight area \"" + spec + "\"");
+}
+
+std::vector<Eigen::Vector2d> polygonToLocal(const std::vector<LatLon>& polygon,
+                                            const GeodeticFrame& frame, const std::string& origin) {
+  std::vector<LatLon> ring;
+  for (const LatLon& p : polygon) {
+    if (!ring.empty() && ring.back().latitude_deg == p.latitude_deg &&
+        ring.back().longitude_deg == p.longitude_deg)
+      continue;
+    ring.push_back(p);
+  }
+  if (ring.size() > 1 && ring.front().latitude_deg == ring.back().latitude_deg &&
+      ring.front().longitude_deg == ring.back().longitude_deg)
+    ring.pop_back();
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(ring.size());
+  for (const LatLon& p : ring) {
+    const Eigen::Vector3d enu =
+        frame.toLocal(p.latitude_deg, p.longitude_deg, frame.home().altitude_amsl_m);
+    out.emplace_back(enu.x(), enu.y());
+  }
+  validatePolygon(out, origin);
+  return out;
+}
+
+void validatePolygon(const std::vector<Eigen::Vector2d>& polygon_m, const std::string& origin) {
+  const std::string field = "mission.flight_area";
+  const std::size_t n = polygon_m.size();
+  if (n < 3)
+    throw ConfigError(field, "flight area " + origin + ": has " + std::to_string(n) +
+                                 " distinct vertices: a polygon needs at least 3");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!polygon_m[i].allFinite())
+      throw ConfigError(field, "flight area " + origin + ": vertex " + std::to_string(i) +
+                                   " is not finite");
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // adjacent edges share a vertex
+      if (segmentsIntersect(polygon_m[i], polygon_m[(i + 1) % n], polygon_m[j],
+                            polygon_m[(j + 1) % n]))
+        throw ConfigError(field, "flight area " + origin + ": edge " + std::to_string(i) + "-" +
+                                     std::to_string((i + 1) % n) + " crosses edge " +
+                                     std::to_string(j) + "-" + std::to_string((j + 1) % n) +
+                                     ": the polygon must not intersect itself");
+    }
+  }
+  // Adjacent edges folding back onto each other are also a degenerate (self-touching) polygon.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = polygon_m[(i + n - 1) % n];
+    const Eigen::Vector2d& b = polygon_m[i];
+    const Eigen::Vector2d& c = polygon_m[(i + 1) % n];
+    if (cross(a, b, c) == 0 && (a - b).dot(c - b) > 0)
+      throw ConfigError(field, "flight area " + origin + ": edges at vertex " + std::to_string(i) +
+                                   " fold back onto each other: the polygon must not intersect "
+                                   "itself");
+  }
+}
+
+Box boxFromPolygon(const std::vector<Eigen::Vector2d>& polygon_m, double min_height_m,
+                   double max_height_m) {
+  requireNonNegative("mission.flight_area.min_height_m", min_height_m);
+  requireFinite("mission.flight_area.max_height_m", max_height_m);
+  if (!(max_height_m > min_height_m))
+    failOption("mission.flight_area.max_height_m", max_height_m,
+               "must be > mission.flight_area.min_height_m (" + formatValue(min_height_m) + ")");
+  if (polygon_m.empty())
+    throw ConfigError("mission.flight_area", "flight area: empty polygon, cannot make a box");
+  Box box;
+  box.min_m = Eigen::Vector3d(polygon_m[0].x(), polygon_m[0].y(), min_height_m);
+  box.max_m = Eigen::Vector3d(polygon_m[0].x(), polygon_m[0].y(), max_height_m);
+  for (const Eigen::Vector2d& p : polygon_m) {
+    box.min_m.x() = std::min(box.min_m.x(), p.x());
+    box.min_m.y() = std::min(box.min_m.y(), p.y());
+    box.max_m.x() = std::max(box.max_m.x(), p.x());
+    box.max_m.y() = std::max(box.max_m.y(), p.y());
+  }
+  box.validate("mission.box");
+  return box;
+}
+
+}  // namespace vantage::io

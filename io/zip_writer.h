@@ -1,0 +1,18 @@
+#pragma once
+// A minimal ZIP archive writer (stored entries, no compression, CRC-32), enough for KMZ files.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vantage::io {
+
+// CRC-32 (IEEE 802.3, the ZIP/PNG polynomial 0xEDB88320, reflected).
+std::uint32_t crc32(const std::string& data);
+
+// The bytes of a ZIP archive holding `entries` (name, content) in order, stored (method 0),
+// timestamp 1980-01-01 00:00 so the archive is reproducible.
+std::string zipStored(const std::vector<std::pair<std::string, std::string>>& entries);
+
+}  // namespace vantage::io

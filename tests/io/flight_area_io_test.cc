@@ -1,0 +1,165 @@
+#include "io/flight_area_io.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "export_test_plan.h"
+
+namespace vantage::io {
+namespace {
+
+const GeodeticFrame& frame() {
+  static const GeodeticFrame f(50.7260, 7.0863, 60.0);
+  return f;
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string path = test::tempDir("area") + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A polygon as Google Earth writes it: lon,lat,alt tuples, ring closed, CCW.
+const char* kGoogleEarthKml = R"(<?xml version="1.0" encoding="UTF-8"?>
+<kml xmlns="http://www.opengis.net/kml/2.2" xmlns:gx="http://www.google.com/kml/ext/2.2">
+<Document>
+  <name>area.kml</name>
+  <Placemark>
+    <name>Flight area</name>
+    <Polygon>
+      <tessellate>1</tessellate>
+      <outerBoundaryIs>
+        <LinearRing>
+          <coordinates>
+            7.0860,50.7258,0 7.0866,50.7258,0 7.0866,50.7262,0 7.0860,50.7262,0 7.0860,50.7258,0
+          </coordinates>
+        </LinearRing>
+      </outerBoundaryIs>
+    </Polygon>
+  </Placemark>
+</Document>
+</kml>
+)";
+
+TEST(FlightAreaIo, KmlPolygonToLocal) {
+  const std::string path = writeTemp("area.kml", kGoogleEarthKml);
+  const std::vector<LatLon> ring = readPolygonFile(path);
+  ASSERT_EQ(ring.size(), 5u);
+  EXPECT_DOUBLE_EQ(ring[1].latitude_deg, 50.7258);
+  EXPECT_DOUBLE_EQ(ring[1].longitude_deg, 7.0866);
+  const std::vector<Eigen::Vector2d> local = polygonToLocal(ring, frame(), path);
+  ASSERT_EQ(local.size(), 4u);  // the closing vertex is dropped
+  // 0.0003 deg of longitude at 50.726 deg: about 21.16 m; 0.0002 deg of latitude: 22.25 m.
+  const Eigen::Vector3d c1 = frame().toLocal(50.7258, 7.0866, 60.0);
+  EXPECT_NEAR(local[1].x(), c1.x(), 1e-9);
+  EXPECT_NEAR(local[1].x(), 21.16, 0.05);
+  EXPECT_NEAR(local[1].y(), -22.25, 0.05);
+}
+
+TEST(FlightAreaIo, GeoJsonFeatureCollectionAndMultiPolygon) {
+  const std::string fc = R"({"type": "FeatureCollection", "features": [
+      {"type": "Feature", "properties": {}, "geometry": {"type": "Point", "coordinates": [7, 50]}},
+      {"type": "Feature", "properties": {"name": "area"}, "geometry": {"type": "Polygon",
+       "coordinates": [[[7.0860, 50.7258], [7.0866, 50.7258], [7.0866, 50.7262], [7.0860, 50.7262],
+                        [7.0860, 50.7258]]]}}]})";
+  const std::vector<LatLon> a = parseGeoJsonPolygon(fc, "fc.geojson");
+  ASSERT_EQ(a.size(), 5u);
+  EXPECT_DOUBLE_EQ(a[2].latitude_deg, 50.7262);
+  EXPECT_DOUBLE_EQ(a[2].longitude_deg, 7.0866);
+  const std::string mp = R"({"type": "MultiPolygon", "coordinates": [[[[7.0, 50.0], [7.1, 50.0],
+      [7.1, 50.1], [7.0, 50.0]]], [[[8, 51], [8.1, 51], [8.1, 51.1], [8, 51]]]]})";
+  const std::vector<LatLon> b = parseGeoJsonPolygon(mp, "mp.geojson");
+  ASSERT_EQ(b.size(), 4u);
+  EXPECT_DOUBLE_EQ(b[1].longitude_deg, 7.1);
+  const std::string path = writeTemp("area.geojson", fc);
+  EXPECT_EQ(readPolygonSpec(path).size(), 5u);
+}
+
+TEST(FlightAreaIo, InlineList) {
+  const std::vector<LatLon> p =
+      readPolygonSpec("50.7258,7.0860; 50.7258,7.0866; 50.7262,7.0866; 50.7262,7.0860");
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_DOUBLE_EQ(p[3].latitude_deg, 50.7262);
+  EXPECT_DOUBLE_EQ(p[3].longitude_deg, 7.0860);
+  try {
+    parseLatLonList("50.7,7.08; 91,7", "--flight-area");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--flight-area: vertex 1 (lat 91, lon 7) is out of range: latitude must be in "
+                 "[-90, 90], longitude in [-180, 180]");
+  }
+}
+
+TEST(FlightAreaIo, SelfIntersectingPolygonRejected) {
+  // A bow tie: edge 0-1 crosses edge 2-3.
+  const std::vector<Eigen::Vector2d> bow = {{0, 0}, {10, 10}, {10, 0}, {0, 10}};
+  try {
+    validatePolygon(bow, "area.kml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "flight area area.kml: edge 0-1 crosses edge 2-3: the polygon must not intersect "
+                 "itself");
+    EXPECT_EQ(e.field(), "mission.flight_area");
+  }
+  // The same corners in order are fine, in either orientation.
+  EXPECT_NO_THROW(validatePolygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}, "x"));
+  EXPECT_NO_THROW(validatePolygon({{0, 10}, {10, 10}, {10, 0}, {0, 0}}, "x"));
+  // A concave polygon is fine; a vertex touching a non-adjacent edge is not.
+  EXPECT_NO_THROW(validatePolygon({{0, 0}, {10, 0}, {10, 10}, {5, 3}, {0, 10}}, "x"));
+  EXPECT_THROW(validatePolygon({{0, 0}, {10, 0}, {10, 10}, {5, 0}, {0, 10}}, "x"), ConfigError);
+}
+
+TEST(FlightAreaIo, TooFewVertices) {
+  const std::vector<LatLon> two = {{50.7258, 7.0860}, {50.7262, 7.0866}, {50.7258, 7.0860}};
+  try {
+    polygonToLocal(two, frame(), "--flight-area");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "flight area --flight-area: has 2 distinct vertices: a polygon needs at least 3");
+  }
+}
+
+TEST(FlightAreaIo, MalformedFilesNameTheFile) {
+  const std::string kml = writeTemp("line.kml", "<kml><Placemark><LineString><coordinates>1,2 3,4"
+                                                "</coordinates></LineString></Placemark></kml>");
+  try {
+    readPolygonFile(kml);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              kml + ": no <Polygon> or <LinearRing> found: draw the flight area as a polygon "
+                    "(Google Earth: Add > Polygon)");
+  }
+  const std::string bad = writeTemp("bad.kml", "<Polygon><coordinates>7.0,abc</coordinates></Polygon>");
+  EXPECT_THROW(readPolygonFile(bad), InputError);
+  const std::string json = writeTemp("bad.geojson", "{\"type\": \"Polygon\", ");
+  try {
+    readPolygonFile(json);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(json + ": not valid JSON", 0), 0u) << e.what();
+  }
+  EXPECT_THROW(readPolygonFile("/nonexistent/area.kml"), InputError);
+}
+
+TEST(FlightAreaIo, BoxFromPolygon) {
+  const Box box = boxFromPolygon({{-5, -3}, {12, -4}, {8, 9}}, 2.0, 40.0);
+  EXPECT_EQ(box.min_m, Eigen::Vector3d(-5, -4, 2));
+  EXPECT_EQ(box.max_m, Eigen::Vector3d(12, 9, 40));
+  try {
+    boxFromPolygon({{-5, -3}, {12, -4}, {8, 9}}, 30.0, 20.0);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "mission.flight_area.max_height_m = 20: must be > mission.flight_area.min_height_m "
+                 "(30)");
+  }
+}
+
+}  // namespace
+}  // namespace vantage::io
