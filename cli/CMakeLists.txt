@@ -4,10 +4,3 @@ add_executable(vantage ${VANTAGE_CLI_SOURCES})
 target_link_libraries(vantage PRIVATE vantage::io vantage::mission vantage::geometry vantage::core
                                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}")
-# TEMPORARY during parallel development: register only the commands whose files exist.
-foreach(cmd simulate compare hull render export config scenes bench demo)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${cmd}_command.cc)
-    string(TOUPPER ${cmd} CMD)
-    target_compile_definitions(vantage PRIVATE VANTAGE_HAS_${CMD})
-  endif()
-endforeach()

@@ -38,42 +38,18 @@ int main(int argc, char** argv) {
   auto add = [&](cli::Command c) {
     if (c.app) commands.push_back(std::move(c));
   };
-#ifdef VANTAGE_HAS_SIMULATE
   add(cli::addSimulateCommand(app));
-#endif
-#ifdef VANTAGE_HAS_COMPARE
   add(cli::addCompareCommand(app));
-#endif
-#ifdef VANTAGE_HAS_HULL
   add(cli::addHullCommand(app));
-#endif
-#ifdef VANTAGE_HAS_RENDER
   add(cli::addRenderCommand(app));
-#endif
-#ifdef VANTAGE_HAS_EXPORT
   add(cli::addExportCommand(app));
-#endif
-#ifdef VANTAGE_HAS_CONFIG
   add(cli::addConfigCommand(app));
-#endif
-#ifdef VANTAGE_HAS_SCENES
   add(cli::addScenesCommand(app));
-#endif
-#ifdef VANTAGE_HAS_BENCH
   add(cli::addBenchCommand(app));
-#endif
-#ifdef VANTAGE_HAS_PLAN
   add(cli::addPlanCommand(app));
-#endif
-#ifdef VANTAGE_HAS_INTEGRATE
   add(cli::addIntegrateCommand(app));
-#endif
-#ifdef VANTAGE_HAS_NEXT
   add(cli::addNextCommand(app));
-#endif
-#ifdef VANTAGE_HAS_SESSION
   add(cli::addSessionCommand(app));
-#endif
 
   try {
     app.parse(argc, argv);

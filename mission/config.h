@@ -2,6 +2,8 @@
 // Everything a run is configured by: one options struct per component, grouped by section.
 // io/config_io.h reads and writes it as YAML (mission.yaml, run.yaml).
 
+#include <string>
+
 #include "core/camera.h"
 #include "core/cost_options.h"
 #include "core/gain_options.h"
@@ -10,6 +12,36 @@
 #include "mission/mission_options.h"
 
 namespace vantage::mission {
+
+// The flight area (geofence) as a lat/lon polygon (added by the replan helper). When a polygon
+// is given and the mission file sets no box, the box is the polygon's bounding rectangle, inset
+// in x and y by hull.offset_m + candidates.clearance_m + 1 m (so the hull fits inside), from
+// min_height_m to max_height_m above home. The polygon's own checks (self-intersection, home
+// inside) need the geodetic frame and are done by the commands (cli/replan_support.h).
+struct AreaOptions {
+  std::string polygon_file;    // KML or GeoJSON file; "" = none
+  std::string polygon_latlon;  // inline "lat,lon; lat,lon; ..." ; "" = none
+  double min_height_m = 0.0;   // box floor above home when the box comes from the polygon
+  double max_height_m = 30.0;  // box top above home when the box comes from the polygon
+
+  void validate() const {
+    requireNonNegative("area.min_height_m", min_height_m);
+    requirePositive("area.max_height_m", max_height_m);
+    if (!(max_height_m > min_height_m))
+      failOption("area.max_height_m", max_height_m,
+                 "must be > area.min_height_m (" + formatValue(min_height_m) + ")");
+    if (!polygon_file.empty() && !polygon_latlon.empty())
+      failOption("area.polygon_latlon", polygon_latlon,
+                 "give either area.polygon_file or area.polygon_latlon, not both");
+  }
+  template <class V>
+  void fields(V& v) {
+    v("polygon_file", polygon_file, "flight area polygon: a KML or GeoJSON file (\"\" = none)");
+    v("polygon_latlon", polygon_latlon, "flight area polygon inline: \"lat,lon; lat,lon; ...\"");
+    v("min_height_m", min_height_m, "box floor above home when the box comes from the polygon");
+    v("max_height_m", max_height_m, "box top above home when the box comes from the polygon");
+  }
+};
 
 struct Config {
   MissionOptions mission;
@@ -21,6 +53,7 @@ struct Config {
   geometry::HullOptions hull;
   geometry::CandidateOptions candidates;
   geometry::PathOptions paths;
+  AreaOptions area;
 
   // Validates every section; ConfigError names the first bad field.
   void validate() const {
@@ -33,6 +66,7 @@ struct Config {
     hull.validate();
     candidates.validate();
     paths.validate();
+    area.validate();
     if (mission.box.size().minCoeff() < map.voxel_size_m)
       failOption("mission.box", mission.box.size(),
                  "must be at least one voxel (map.voxel_size_m = " + formatValue(map.voxel_size_m) +
@@ -50,6 +84,7 @@ struct Config {
     v("hull", hull, "alpha-wrapped hull (MODEL 7)");
     v("candidates", candidates, "candidate viewpoints (MODEL 7)");
     v("paths", paths, "collision-free paths (MODEL 6, 7)");
+    v("area", area, "flight area (geofence) polygon in lat/lon");
   }
 };
 

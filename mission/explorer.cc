@@ -96,6 +96,7 @@ struct Explorer::Impl {
   std::unique_ptr<GainModel> gain_model;
   std::mt19937_64 rng;
   FlightArea area;
+  std::vector<Eigen::Vector2d> geofence_m;  // empty: the planning rectangle
   Box planning_bounds;
   Eigen::Vector2d axis_xy;
   double pitch_rad;
@@ -374,10 +375,12 @@ struct Explorer::Impl {
     result.plan.time_limit_s = mo.time_limit_s;
     result.plan.cruise_speed_mps = mo.cruise_speed_mps;
     result.plan.max_altitude_m = mo.max_altitude_m;
-    result.plan.geofence_m = {planning_bounds.min_m.head<2>(),
-                              {planning_bounds.max_m.x(), planning_bounds.min_m.y()},
-                              planning_bounds.max_m.head<2>(),
-                              {planning_bounds.min_m.x(), planning_bounds.max_m.y()}};
+    result.plan.geofence_m = geofence_m;
+    if (geofence_m.size() < 3)
+      result.plan.geofence_m = {planning_bounds.min_m.head<2>(),
+                                {planning_bounds.max_m.x(), planning_bounds.min_m.y()},
+                                planning_bounds.max_m.head<2>(),
+                                {planning_bounds.min_m.x(), planning_bounds.max_m.y()}};
     result.trajectory.push_back({0.0, Pose{home_m, yawTowardsAxis(home_m, axis_xy), pitch_rad}});
     integrateAt(result.trajectory.back().pose, 0.0);
 
@@ -565,6 +568,11 @@ MissionResult Explorer::run(const std::function<void(const Progress&)>& progress
 }
 
 const VoxelGrid& Explorer::map() const { return impl_->grid; }
+
+void Explorer::setGeofence(std::vector<Eigen::Vector2d> polygon_m) {
+  impl_->geofence_m = polygon_m;
+  impl_->area.polygon_m = std::move(polygon_m);
+}
 
 Decision Explorer::decideNext(const VehicleState& state) {
   Impl& m = *impl_;

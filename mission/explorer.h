@@ -112,6 +112,10 @@ class Explorer {
 
   const VoxelGrid& map() const;
 
+  // Restricts candidates and paths to a horizontal polygon (local ENU metres, the geofence); the
+  // exported plan carries it. Call before run() or decideNext().
+  void setGeofence(std::vector<Eigen::Vector2d> polygon_m);
+
   // One decision from `state` on the current map, nothing flown: the candidates ranked by
   // utility. Deterministic for the configuration's seed.
   Decision decideNext(const VehicleState& state);

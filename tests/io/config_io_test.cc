@@ -74,10 +74,10 @@ TEST(ConfigIo, OutOfRange) {
 
 TEST(ConfigIo, UnknownKeyAndSection) {
   EXPECT_EQ(errorOf("hull:\n  offset: 5\n"),
-            "m.yaml:2: unknown key 'offset' in section 'hull' (valid: offset_m, alpha_m)");
+            "m.yaml:2: unknown key 'offset' in section 'hull' (valid: offset_m, alpha_m, refine_tolerance_m)");
   EXPECT_EQ(errorOf("hul:\n  offset_m: 5\n"),
             "m.yaml:1: unknown section 'hul' (valid: mission, home, map, camera, gain, cost, hull, "
-            "candidates, paths)");
+            "candidates, paths, area)");
 }
 
 TEST(ConfigIo, InvertedBox) {

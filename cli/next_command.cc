@@ -1,0 +1,72 @@
+// `vantage next`: the next viewpoint(s) from a saved map and the vehicle's state, as JSON.
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/replan_support.h"
+#include "core/check.h"
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "io/map_io.h"
+
+namespace vantage::cli {
+
+Command addNextCommand(CLI::App& app) {
+  struct Flags {
+    std::string map, state, mission_file, out;
+    int count = 1;
+    int threads = 0;
+  };
+  auto flags = std::make_shared<Flags>();
+  CLI::App* sub = app.add_subcommand(
+      "next",
+      "The next viewpoint(s) on the map from the vehicle's state, printed as JSON: pose\n"
+      "(position_m, yaw_deg, pitch_deg), path_m, gain, cost breakdown, utility, return_time_s,\n"
+      "and t_critical_s, time_cost_active, decision_wall_s. STATE.json:\n"
+      "  {\"position_m\": [x, y, z], \"elapsed_s\": t, \"direction_of_motion\": [dx, dy, dz]}\n"
+      "(direction_of_motion optional, zero = hovering). With --out, the remaining mission (the\n"
+      "chosen views, return, landing) in every waypoint format plus plan.json.");
+  sub->add_option("--map", flags->map, "map stem or file (MAP.ot + MAP.vmap)")->required();
+  sub->add_option("--state", flags->state, "vehicle state JSON file (\"-\" = standard input)")
+      ->required();
+  sub->add_option(
+      "--mission", flags->mission_file,
+      "mission file (YAML): start, time limit, costs, flight area (the box is the map's)");
+  sub->add_option("--count", flags->count, "number of viewpoints K")->capture_default_str();
+  sub->add_option("--out", flags->out, "folder for the updated remaining mission");
+  sub->add_option("--threads", flags->threads, "scoring threads (default: all cores)");
+  Command command;
+  command.app = sub;
+  command.run = [flags]() {
+    if (flags->count < 1) failOption("--count", static_cast<double>(flags->count), "must be >= 1");
+    const MissionSetup setup = loadMission(flags->mission_file);
+    if (!mapExists(flags->map))
+      throw InputError(flags->map +
+                       ": no such map (no .ot or .vmap): create one with 'vantage integrate'");
+    const VoxelGrid map = io::loadMap(flags->map);
+    const std::string name = flags->state == "-" ? "<stdin>" : flags->state;
+    nlohmann::json state_json;
+    try {
+      state_json = nlohmann::json::parse(io::readFile(flags->state));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(name + ": not valid JSON: " + e.what());
+    }
+    const mission::VehicleState state = parseState(state_json, name);
+    const mission::Config config = configForMap(setup, map);
+    std::vector<mission::RankedCandidate> chosen;
+    nlohmann::json reply =
+        decideJson(config, setup.polygon_m, map, state, flags->count, &chosen, flags->threads);
+    if (!flags->out.empty()) {
+      writePlanOutputs(remainingPlan(config, setup.polygon_m, map, state, chosen), config,
+                       flags->out);
+      reply["out"] = flags->out;
+    }
+    std::cout << reply.dump(2) << "\n";
+    return 0;
+  };
+  return command;
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,220 @@
+// `vantage plan`: the pre-flight mission. Without a prior, an initial survey on the first hull
+// over the (all-unknown) box; with a prior (a mesh, an OctoMap .bt/.ot or a saved Vantage map), a
+// simulated exploration on it. Writes every waypoint format, plan.json and run.yaml.
+
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <octomap/OcTree.h>
+
+#include "cli/commands.h"
+#include "cli/replan_support.h"
+#include "cli/survey_router.h"
+#include "core/error.h"
+#include "core/flight_area.h"
+#include "io/map_io.h"
+#include "io/scene.h"
+#include "io/sim_sensor.h"
+#include "mission/explorer.h"
+
+namespace vantage::cli {
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
+      return false;
+  return true;
+}
+
+bool exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+// Appends an axis-aligned cube (12 triangles).
+void addCube(TriangleMesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const int base = static_cast<int>(mesh.vertices_m.size());
+  for (int k = 0; k < 8; ++k)
+    mesh.vertices_m.emplace_back(static_cast<float>((k & 1) ? hi.x() : lo.x()),
+                                 static_cast<float>((k & 2) ? hi.y() : lo.y()),
+                                 static_cast<float>((k & 4) ? hi.z() : lo.z()));
+  static const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6},
+                                   {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
+                                   {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& f : faces) mesh.triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
+}
+
+io::Scene sceneFromMesh(TriangleMesh mesh, const std::string& name) {
+  if (mesh.triangles.empty())
+    throw InputError(name + ": the prior has no occupied voxel to simulate on");
+  io::Scene s;
+  s.name = name;
+  s.mesh = std::move(mesh);
+  s.mesh_bounds.min_m = s.mesh.boundsMin().cast<double>();
+  s.mesh_bounds.max_m = s.mesh.boundsMax().cast<double>();
+  s.default_box.min_m = s.mesh_bounds.min_m - Eigen::Vector3d(2.0, 2.0, 0.0);
+  s.default_box.max_m = s.mesh_bounds.max_m + Eigen::Vector3d(2.0, 2.0, 2.0);
+  s.default_box.min_m.z() = std::min(0.0, s.mesh_bounds.min_m.z());
+  return s;
+}
+
+// The occupied voxels of a saved Vantage map as cubes (the ground layer left out: the simulated
+// sensor has its own ground plane).
+io::Scene sceneFromMap(const std::string& path) {
+  const VoxelGrid grid = io::loadMap(path);
+  TriangleMesh mesh;
+  const double h = 0.5 * grid.voxelSize();
+  for (std::int64_t i = 0; i < grid.size(); ++i) {
+    if (grid.state(i) != VoxelState::Occupied || grid.isGround(i)) continue;
+    const Eigen::Vector3d c = grid.center(i);
+    addCube(mesh, c.array() - h, c.array() + h);
+  }
+  return sceneFromMesh(std::move(mesh), path);
+}
+
+// The occupied leaves of an OctoMap file as cubes (leaves below one voxel above z = 0 left out).
+io::Scene sceneFromOctoMap(const std::string& path) {
+  std::unique_ptr<octomap::OcTree> tree;
+  if (endsWith(path, ".bt")) {
+    tree = std::make_unique<octomap::OcTree>(0.1);
+    if (!tree->readBinary(path))
+      throw InputError(path + ": not a readable OctoMap binary (.bt) file");
+  } else {
+    std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(path));
+    auto* oc = dynamic_cast<octomap::OcTree*>(t.get());
+    if (!oc) throw InputError(path + ": not a readable OctoMap OcTree (.ot) file");
+    t.release();
+    tree.reset(oc);
+  }
+  TriangleMesh mesh;
+  const double res = tree->getResolution();
+  for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it) {
+    if (!tree->isNodeOccupied(*it)) continue;
+    const double half = 0.5 * it.getSize();
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    if (c.z() + half <= res + 1e-9) continue;  // the ground layer
+    addCube(mesh, c.array() - half, c.array() + half);
+  }
+  return sceneFromMesh(std::move(mesh), path);
+}
+
+io::Scene loadPrior(const std::string& path) {
+  if (endsWith(path, ".vmap") || (endsWith(path, ".ot") && exists(io::mapStem(path) + ".vmap")))
+    return sceneFromMap(path);
+  if (endsWith(path, ".bt") || endsWith(path, ".ot")) return sceneFromOctoMap(path);
+  if (!exists(path) && exists(path + ".vmap")) return sceneFromMap(path);
+  return io::loadScene(path);  // a mesh file or a bundled scene name
+}
+
+void printPlanSummary(const mission::MissionPlan& plan, const std::string& dir,
+                      const std::string& what) {
+  int views = 0;
+  double min_margin = plan.time_limit_s;
+  for (const auto& w : plan.waypoints) {
+    views += w.kind == mission::WaypointKind::View ? 1 : 0;
+    min_margin = std::min(min_margin, w.margin_s);
+  }
+  const double duration = plan.waypoints.empty() ? 0.0 : plan.waypoints.back().eta_s;
+  const double distance = plan.waypoints.empty() ? 0.0 : plan.waypoints.back().distance_m;
+  char line[512];
+  std::snprintf(
+      line, sizeof line,
+      "%s\nwaypoints: %zu (%d views)   predicted duration: %.1f s of %.0f s   distance: %.1f m\n"
+      "margin: %.1f s at landing, %.1f s at least   t_critical: %.1f s\n",
+      what.c_str(), plan.waypoints.size(), views, duration, plan.time_limit_s, distance,
+      plan.time_limit_s - duration, min_margin, plan.t_critical_s);
+  std::cout
+      << line << "outputs: " << dir
+      << "/ (mission.plan, mission.waypoints, mission_litchi*.csv, mission.kml, mission.geojson, "
+         "mission.kmz, timeline.csv, plan.json, run.yaml)\n";
+}
+
+}  // namespace
+
+Command addPlanCommand(CLI::App& app) {
+  struct Flags {
+    std::string mission_file, prior, out, firmware = "px4";
+    std::optional<int> views;
+    int threads = 0;
+  };
+  auto flags = std::make_shared<Flags>();
+  CLI::App* sub = app.add_subcommand(
+      "plan",
+      "Pre-flight planning. Without --prior: an initial survey, candidate views on the first hull\n"
+      "around the (still unknown) box, flown in altitude bands by azimuth around the box centre\n"
+      "from take-off, cut so that the vehicle is home within the time limit (mission.time_limit_s\n"
+      "minus mission.reserve_s). With --prior: the whole exploration simulated on the prior.\n"
+      "Writes every waypoint format (see 'vantage export'), plan.json and run.yaml into --out.");
+  sub->add_option(
+      "--mission", flags->mission_file,
+      "mission file (YAML, see 'vantage config --print-defaults'); default: the defaults");
+  sub->add_option(
+      "--prior", flags->prior,
+      "what is known of the structure: a mesh (PLY/OBJ/STL or a bundled scene name), an "
+      "OctoMap .bt/.ot, or a saved Vantage map (.ot + .vmap). Without a box in the mission "
+      "file the box is the prior's extents + 2 m on every side and above");
+  sub->add_option("--out", flags->out, "output folder (created; files are replaced atomically)")
+      ->required();
+  sub->add_option("--views", flags->views, "viewpoint budget (mission.max_views)");
+  sub->add_option("--firmware", flags->firmware,
+                  "px4 | ardupilot (for mission.plan and mission.waypoints)")
+      ->capture_default_str();
+  sub->add_option("--threads", flags->threads, "scoring threads with --prior (default: all cores)");
+  Command command;
+  command.app = sub;
+  command.run = [flags]() {
+    const io::Firmware firmware = io::parseFirmware(flags->firmware, "--firmware");
+    std::optional<io::Scene> scene;
+    std::optional<Box> prior_box;
+    if (!flags->prior.empty()) {
+      scene = loadPrior(flags->prior);
+      prior_box = scene->default_box;
+    }
+    MissionSetup setup = loadMission(flags->mission_file, prior_box);
+    if (flags->views) {
+      setup.config.mission.max_views = *flags->views;
+      setup.config.validate();
+    }
+    const mission::Config& config = setup.config;
+    mission::MissionPlan plan;
+    std::string what;
+    if (!scene) {
+      plan = initialSurvey(config, setup.polygon_m);
+      what = "initial survey on the first hull (no prior)";
+    } else {
+      io::SimulatedSensor sensor(scene->mesh, config.camera, config.mission.seed);
+      mission::Explorer explorer(config, sensor, {}, flags->threads);
+      explorer.setGeofence(setup.polygon_m);
+      const mission::MissionResult r = explorer.run();
+      plan = r.plan;
+      if (setup.polygon_m.size() >= 3) plan.geofence_m = setup.polygon_m;
+      what = std::string("exploration simulated on the prior ") + flags->prior + ": " +
+             mission::statusName(r.status) + " (" + r.reason + ")";
+    }
+    writePlanOutputs(plan, config, flags->out, firmware);
+    printPlanSummary(plan, flags->out, what);
+    if (setup.polygon_m.size() >= 3) {  // a last check: the Explorer plans inside the polygon
+      FlightArea area;
+      area.polygon_m = setup.polygon_m;
+      int outside = 0;
+      for (const auto& w : plan.waypoints)
+        outside += area.containsXY(w.position_m.head<2>()) ? 0 : 1;
+      if (outside > 0)
+        std::cerr
+            << "vantage: warning: " << outside
+            << " waypoint(s) lie outside the flight area polygon: check the plan before flying\n";
+    }
+    return 0;
+  };
+  return command;
+}
+
+}  // namespace vantage::cli

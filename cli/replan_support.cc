@@ -1,0 +1,333 @@
+#include "cli/replan_support.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cli/sim_setup.h"
+#include "cli/survey_router.h"
+#include "core/camera.h"
+#include "core/check.h"
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "io/config_io.h"
+#include "io/export_all.h"
+#include "io/flight_area_io.h"
+#include "io/frame_io.h"
+#include "io/geodetic.h"
+#include "io/map_io.h"
+#include "io/plan_io.h"
+
+namespace vantage::cli {
+
+namespace {
+
+bool fileExists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string vec3Text(const Eigen::Vector3d& v) { return formatValue(v); }
+
+}  // namespace
+
+void checkMission(const MissionSetup& s) {
+  const mission::MissionOptions& m = s.config.mission;
+  if (!(m.box.max_m.z() > 0.0))
+    throw ConfigError(
+        "mission.box_max_m",
+        "mission.box_max_m = " + vec3Text(m.box.max_m) +
+            ": the box is below ground (its top must be above z = 0, the home's height)");
+  const double minimum_s = 2.0 * m.min_altitude_m / m.cruise_speed_mps + m.reserve_s;
+  if (m.time_limit_s < minimum_s)
+    throw ConfigError("mission.time_limit_s",
+                      "mission.time_limit_s = " + formatValue(m.time_limit_s) +
+                          ": shorter than take-off and landing (2 * mission.min_altitude_m / "
+                          "mission.cruise_speed_mps + mission.reserve_s = " +
+                          formatValue(minimum_s) + " s)");
+  if (s.polygon_m.size() >= 3) {
+    FlightArea area;
+    area.polygon_m = s.polygon_m;
+    if (!area.containsXY(m.start_m.head<2>()))
+      throw ConfigError("mission.start_m",
+                        "mission.start_m = " + vec3Text(m.start_m) +
+                            ": the home (start) point is outside the flight area polygon");
+  }
+}
+
+MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box) {
+  MissionSetup s;
+  std::string text;
+  const std::string name = path == "-" ? "<stdin>" : path;
+  bool start_given = false;
+  if (!path.empty()) {
+    text = io::readFile(path);
+    io::overlayConfig(s.config, text, name);
+    s.box_given =
+        text.find("box_min_m") != std::string::npos || text.find("box_max_m") != std::string::npos;
+    start_given = text.find("start_m") != std::string::npos;
+  }
+  const bool polygon = !s.config.area.polygon_file.empty() || !s.config.area.polygon_latlon.empty();
+  if (!s.box_given && !polygon && prior_box) {
+    s.config.mission.box = *prior_box;
+    s.box_given = true;
+    if (!start_given) s.config.mission.start_m = defaultStart(*prior_box, s.config.hull.offset_m);
+  }
+  const mission::AreaOptions& a = s.config.area;
+  if (!a.polygon_file.empty() || !a.polygon_latlon.empty()) {
+    const std::string origin =
+        !a.polygon_file.empty() ? a.polygon_file : std::string("area.polygon_latlon");
+    const std::vector<io::LatLon> ll = !a.polygon_file.empty()
+                                           ? io::readPolygonFile(a.polygon_file)
+                                           : io::parseLatLonList(a.polygon_latlon, origin);
+    std::vector<Eigen::Vector2d> local =
+        io::polygonToLocal(ll, io::GeodeticFrame(s.config.home), origin);  // validates
+    const Eigen::Vector2d home_xy = s.config.mission.start_m.head<2>();
+    for (auto& p : local) p += home_xy;
+    s.polygon_m = std::move(local);
+    if (!s.box_given) {
+      // The polygon's rectangle, inset so that the hull (offset) and the candidates' clearance
+      // around the box still fit inside the polygon (exactly so for a rectangular polygon).
+      Box b = io::boxFromPolygon(s.polygon_m, a.min_height_m, a.max_height_m);
+      const double inset = s.config.hull.offset_m + s.config.candidates.clearance_m + 1.0;
+      for (int k = 0; k < 2; ++k) {
+        if (b.max_m[k] - b.min_m[k] <= 2.0 * inset + s.config.map.voxel_size_m)
+          throw ConfigError("area", "flight area " + origin + ": " +
+                                        (k == 0 ? "east-west" : "north-south") + " extent " +
+                                        formatValue(b.max_m[k] - b.min_m[k]) +
+                                        " m is too small for a box inset by hull.offset_m + "
+                                        "candidates.clearance_m + 1 m = " +
+                                        formatValue(inset) + " m on each side");
+        b.min_m[k] += inset;
+        b.max_m[k] -= inset;
+      }
+      s.config.mission.box = b;
+      s.box_given = true;
+    }
+  }
+  io::validateConfig(s.config, path.empty() ? "" : name, text);
+  checkMission(s);
+  return s;
+}
+
+bool mapExists(const std::string& map_path) {
+  const std::string stem = io::mapStem(map_path);
+  return fileExists(stem + ".ot") || fileExists(stem + ".vmap");
+}
+
+VoxelGrid openMap(const std::string& map_path, const MissionSetup& setup, bool have_mission,
+                  bool& created) {
+  created = false;
+  if (mapExists(map_path)) return io::loadMap(map_path);
+  if (!have_mission)
+    throw ConfigError("--mission",
+                      "--map " + map_path +
+                          ": no such map (no .ot or .vmap); give --mission to create a "
+                          "new empty map over the mission box");
+  created = true;
+  return VoxelGrid(setup.config.mission.box, setup.config.map);
+}
+
+FrameInput readDepthInput(const std::string& json_path, const std::string& png_path) {
+  FrameInput f;
+  f.file = png_path.empty() ? json_path : png_path;
+  f.depth = io::readDepthFrame(json_path);
+  if (!png_path.empty()) {
+    DepthFrame image;
+    io::readDepthPng(png_path, image);
+    if (image.width != f.depth.width || image.height != f.depth.height)
+      throw InputError(png_path + ": depth image is " + std::to_string(image.width) + "x" +
+                       std::to_string(image.height) + " but its metadata " + json_path + " says " +
+                       std::to_string(f.depth.width) + "x" + std::to_string(f.depth.height));
+    f.depth.depth_m = std::move(image.depth_m);
+  }
+  return f;
+}
+
+Eigen::Vector3d FrameInput::origin_m() const {
+  return is_cloud ? cloud.origin_m : depth.T_world_camera.translation();
+}
+double FrameInput::max_range_m() const { return is_cloud ? cloud.max_range_m : depth.max_range_m; }
+
+FrameInput readFrameInput(const std::string& path) {
+  FrameInput f;
+  f.file = path;
+  const std::string l = lower(path);
+  if (endsWith(l, ".ply")) {
+    f.is_cloud = true;
+    f.cloud = io::readPointCloudPly(path);
+  } else if (endsWith(l, ".json")) {
+    f = readDepthInput(path, "");
+  } else if (endsWith(l, ".png")) {
+    const std::string json = path.substr(0, path.size() - 4) + ".json";
+    if (!fileExists(json))
+      throw InputError(path + ": no metadata " + json +
+                       " beside the depth image (intrinsics and pose)");
+    f = readDepthInput(json, path);
+  } else {
+    throw InputError(path +
+                     ": unknown frame type: give a depth image (.png with its .json, or the "
+                     ".json) or a point cloud (.ply)");
+  }
+  return f;
+}
+
+void checkFrameNearBox(const FrameInput& frame, const Box& box) {
+  const Eigen::Vector3d o = frame.origin_m();
+  const Eigen::Vector3d nearest = o.cwiseMax(box.min_m).cwiseMin(box.max_m);
+  const double d = (o - nearest).norm();
+  if (d > frame.max_range_m())
+    throw InputError(frame.file + ": the sensor origin " + vec3Text(o) + " is " + formatValue(d) +
+                     " m from the box, beyond the max range " + formatValue(frame.max_range_m()) +
+                     " m: a frame from far outside the box (wrong pose or wrong map?)");
+}
+
+mission::VehicleState parseState(const nlohmann::json& j, const std::string& origin) {
+  if (!j.is_object()) throw InputError(origin + ": the state must be a JSON object");
+  auto vec = [&](const char* key, bool required, const Eigen::Vector3d& fallback) {
+    if (!j.contains(key)) {
+      if (required) throw InputError(origin + ": field \"" + key + "\" is missing");
+      return fallback;
+    }
+    const auto& v = j.at(key);
+    if (!v.is_array() || v.size() != 3)
+      throw InputError(origin + ": field \"" + key + "\" must be a list of three numbers");
+    Eigen::Vector3d out;
+    for (int a = 0; a < 3; ++a) {
+      if (!v[a].is_number())  // NaN is written as null by JSON writers
+        throw InputError(origin + ": field \"" + key + "\" must hold three finite numbers (got " +
+                         v.dump() + ")");
+      out[a] = v[a].get<double>();
+    }
+    if (!out.allFinite())
+      throw InputError(origin + ": field \"" + key + "\" must hold three finite numbers");
+    return out;
+  };
+  mission::VehicleState s;
+  s.position_m = vec("position_m", true, Eigen::Vector3d::Zero());
+  s.direction_of_motion = vec("direction_of_motion", false, Eigen::Vector3d::Zero());
+  if (!j.contains("elapsed_s")) throw InputError(origin + ": field \"elapsed_s\" is missing");
+  const auto& e = j.at("elapsed_s");
+  if (!e.is_number() || !std::isfinite(e.get<double>()) || e.get<double>() < 0)
+    throw InputError(origin + ": field \"elapsed_s\" must be a finite number >= 0 (got " +
+                     e.dump() + ")");
+  s.elapsed_s = e.get<double>();
+  return s;
+}
+
+mission::Config configForMap(const MissionSetup& setup, const VoxelGrid& map) {
+  mission::Config c = setup.config;
+  c.mission.box = map.box();
+  c.map = map.options();
+  return c;
+}
+
+namespace {
+
+nlohmann::json vecJson(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
+
+nlohmann::json candidateJson(const mission::RankedCandidate& c) {
+  nlohmann::json j;
+  j["pose"] = {{"position_m", vecJson(c.pose.position_m)},
+               {"yaw_deg", radToDeg(c.pose.yaw_rad)},
+               {"pitch_deg", radToDeg(c.pose.pitch_rad)}};
+  j["is_home"] = c.is_home;
+  nlohmann::json path = nlohmann::json::array();
+  for (const auto& p : c.path_m) path.push_back(vecJson(p));
+  j["path_m"] = path;
+  j["path_length_m"] = c.path_length_m;
+  j["gain"] = c.gain;
+  j["cost"] = {{"distance", c.cost.distance},
+               {"turn", c.cost.turn},
+               {"obstacle_below", c.cost.obstacle_below},
+               {"start_distance", c.cost.start_distance},
+               {"altitude", c.cost.altitude},
+               {"total", c.cost.total}};
+  j["utility"] = c.utility;
+  j["return_time_s"] = c.return_time_s;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json decideJson(const mission::Config& config,
+                          const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
+                          const mission::VehicleState& state, int count,
+                          std::vector<mission::RankedCandidate>* chosen, int threads) {
+  mission::Explorer explorer(config, map, threads);
+  explorer.setGeofence(polygon_m);
+  const mission::Decision d = explorer.decideNext(state);
+  FlightArea area;
+  area.polygon_m = polygon_m;
+  nlohmann::json views = nlohmann::json::array();
+  std::vector<mission::RankedCandidate> picked;
+  for (const auto& c : d.ranked) {
+    if (static_cast<int>(picked.size()) >= count) break;
+    if (!area.containsXY(c.pose.position_m.head<2>())) continue;
+    bool path_inside = true;
+    for (const auto& p : c.path_m) path_inside = path_inside && area.containsXY(p.head<2>());
+    if (!path_inside) continue;
+    picked.push_back(c);
+    views.push_back(candidateJson(c));
+  }
+  nlohmann::json j;
+  j["views"] = views;
+  j["candidates_sampled"] = d.sampled;
+  j["candidates_valid"] = static_cast<int>(d.ranked.size());
+  j["t_critical_s"] = d.t_critical_s;
+  j["return_time_s"] = d.return_time_s;
+  j["time_cost_active"] = d.time_cost_active;
+  j["decision_wall_s"] = d.wall_s;
+  if (chosen) *chosen = std::move(picked);
+  return j;
+}
+
+std::vector<Eigen::Vector2d> geofenceFor(const mission::Config& config,
+                                         const std::vector<Eigen::Vector2d>& polygon_m) {
+  if (polygon_m.size() >= 3) return polygon_m;
+  const Box b = planningBounds(config);
+  return {
+      b.min_m.head<2>(), {b.max_m.x(), b.min_m.y()}, b.max_m.head<2>(), {b.min_m.x(), b.max_m.y()}};
+}
+
+mission::MissionPlan remainingPlan(const mission::Config& config,
+                                   const std::vector<Eigen::Vector2d>& polygon_m,
+                                   const VoxelGrid& map, const mission::VehicleState& state,
+                                   const std::vector<mission::RankedCandidate>& views) {
+  SurveyRouter router(config, polygon_m, map);
+  PlanBuilder b(config, polygon_m);
+  b.add(mission::WaypointKind::Transit, state.position_m, state.elapsed_s, 0.0,
+        router.returnFrom(state.position_m).time_s, false);
+  for (const auto& v : views) {
+    if (v.is_home) break;
+    geometry::Path p;
+    p.points_m = v.path_m;
+    if (!p.points_m.empty()) p.points_m.front() = b.position();
+    b.fly(p, router, true);
+  }
+  b.land(router.returnFrom(b.position()).path);
+  return b.finish();
+}
+
+void writePlanOutputs(const mission::MissionPlan& plan, const mission::Config& config,
+                      const std::string& dir, io::Firmware firmware) {
+  io::makeDirectories(dir);
+  io::exportAll(plan, dir, firmware);
+  io::savePlan(plan, dir);
+  io::writeConfig(config, dir + "/run.yaml");
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,95 @@
+#pragma once
+// What plan, integrate, next and session share: the mission file with its flight area checks,
+// maps on disk, frame files, the vehicle state and the JSON of a decision.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "core/box.h"
+#include "core/frame.h"
+#include "core/voxel_grid.h"
+#include "io/export_common.h"
+#include "mission/config.h"
+#include "mission/explorer.h"
+#include "mission/mission_plan.h"
+
+namespace vantage::cli {
+
+struct MissionSetup {
+  mission::Config config;
+  std::vector<Eigen::Vector2d> polygon_m;  // flight area, world frame (x, y); empty = none
+  bool box_given = false;                  // the mission file sets the box
+};
+
+// Defaults, then `path` ("" = none); the flight area polygon (area.polygon_file or
+// area.polygon_latlon) converted to the world frame; when the file sets no box: the polygon's
+// rectangle (area heights) inset by hull.offset_m + candidates.clearance_m + 1 m in x and y, else
+// `prior_box` when given (and then, when the file sets no start, the default start south of it).
+// Validated, then the operator checks: ConfigError for a self-intersecting polygon, a box below
+// ground (box_max_m z <= 0), a time limit shorter than take-off and landing (2 * min_altitude_m /
+// cruise_speed_mps + reserve_s), a home (start) outside the flight area.
+MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box = {});
+
+// The operator checks of loadMission on an already resolved setup (ConfigError).
+void checkMission(const MissionSetup& setup);
+
+// True when the map stem's .ot or .vmap exists.
+bool mapExists(const std::string& map_path);
+
+// The map at `map_path` when it exists (loadMap: InputError for a truncated or foreign file),
+// else a new empty map over the mission box when `mission_file` was given (`created` set),
+// else ConfigError (--mission needed).
+VoxelGrid openMap(const std::string& map_path, const MissionSetup& setup, bool have_mission,
+                  bool& created);
+
+// A sensor frame read from disk: a depth frame (x.png with x.json beside it, or the .json) or a
+// PLY point cloud with "comment origin x y z".
+struct FrameInput {
+  std::string file;
+  bool is_cloud = false;
+  DepthFrame depth;
+  PointCloudFrame cloud;
+  Eigen::Vector3d origin_m() const;
+  double max_range_m() const;
+};
+FrameInput readFrameInput(const std::string& path);
+// A depth frame from its JSON and (when not empty) the PNG given beside it, which must have the
+// JSON's size (InputError naming the PNG otherwise).
+FrameInput readDepthInput(const std::string& json_path, const std::string& png_path);
+// InputError naming the file when the sensor origin is more than max range from the box.
+void checkFrameNearBox(const FrameInput& frame, const Box& box);
+
+// {"position_m": [x,y,z], "elapsed_s": t, "direction_of_motion": [dx,dy,dz]}; InputError naming
+// `origin` and the field for a missing field, a wrong type or a non-finite number.
+mission::VehicleState parseState(const nlohmann::json& j, const std::string& origin);
+
+// The configuration `setup` adapted to `map` (box and map options are the map's).
+mission::Config configForMap(const MissionSetup& setup, const VoxelGrid& map);
+
+// Decides from `state` and returns the JSON reply of `vantage next` (top `count` views, the
+// candidates outside the flight area polygon dropped). `chosen` receives those views;
+// `threads`: scoring threads (0 = all cores).
+nlohmann::json decideJson(const mission::Config& config,
+                          const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
+                          const mission::VehicleState& state, int count,
+                          std::vector<mission::RankedCandidate>* chosen = nullptr, int threads = 0);
+
+// The remaining mission from `state`: the paths to the chosen views, then return and landing.
+mission::MissionPlan remainingPlan(const mission::Config& config,
+                                   const std::vector<Eigen::Vector2d>& polygon_m,
+                                   const VoxelGrid& map, const mission::VehicleState& state,
+                                   const std::vector<mission::RankedCandidate>& views);
+
+// The geofence written with a plan: the polygon, else the planning rectangle around the box.
+std::vector<Eigen::Vector2d> geofenceFor(const mission::Config& config,
+                                         const std::vector<Eigen::Vector2d>& polygon_m);
+
+// plan.json, every export format and run.yaml into `dir` (created).
+void writePlanOutputs(const mission::MissionPlan& plan, const mission::Config& config,
+                      const std::string& dir, io::Firmware firmware = io::Firmware::Px4);
+
+}  // namespace vantage::cli

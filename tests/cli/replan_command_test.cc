@@ -1,0 +1,519 @@
+// vantage plan, integrate, next and session run as an operator would: outputs, exit codes and
+// the exact messages of the bad-input cases.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string out;  // stdout + stderr
+};
+
+Outcome runVantage(const std::string& args, bool with_stderr = true) {
+  const std::string cmd = std::string(VANTAGE_BINARY) + " " + args +
+                          (with_stderr ? " 2>&1" : " 2>/dev/null") + " < /dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string tempDir(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("vantage_replan_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+std::string writeFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The gz_house_1 exploration box and a start south of it; small and fast settings.
+const char* kHouseMission =
+    "mission:\n"
+    "  box_min_m: [-10.24, -8.47, 0.0]\n"
+    "  box_max_m: [10.24, 8.47, 9.69]\n"
+    "  start_m: [0.0, -14.0, 0.0]\n"
+    "candidates:\n"
+    "  count: 20\n"
+    "gain:\n"
+    "  rays_per_axis: 8\n";
+
+// Renders one gz_house_1 frame into `dir` (depth.png, depth.json, cloud.ply).
+void renderHouse(const std::string& dir, const std::string& pose, int size_px = 48) {
+  const Outcome r =
+      runVantage("render --scene gz_house_1 --pose " + pose + " --pitch-deg 20 --size " +
+                 std::to_string(size_px) + " --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+}
+
+// The one line "vantage: error: ..." of a failed command.
+std::string errorLine(const std::string& out) {
+  const auto at = out.find("vantage: error: ");
+  if (at == std::string::npos) return "";
+  const auto end = out.find('\n', at);
+  return out.substr(at + 16, end == std::string::npos ? std::string::npos : end - at - 16);
+}
+
+nlohmann::json loadJson(const std::string& path) { return nlohmann::json::parse(readBytes(path)); }
+
+TEST(PlanCommand, DefaultsPlanAsTheyAreWithEveryExport) {
+  const std::string dir = tempDir("plan_defaults");
+  const Outcome defaults = runVantage("config --print-defaults", false);
+  ASSERT_EQ(defaults.code, 0);
+  const std::string mission = writeFile(dir + "/mission.yaml", defaults.out);
+  const Outcome r = runVantage("plan --mission " + mission + " --out " + dir + "/out");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("waypoints: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("t_critical: "), std::string::npos) << r.out;
+  for (const char* f : {"mission.plan", "mission.waypoints", "mission_litchi.csv", "mission.kml",
+                        "mission.geojson", "mission.kmz", "timeline.csv", "plan.json", "run.yaml"})
+    EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
+  const nlohmann::json plan = loadJson(dir + "/out/plan.json");
+  const auto& wps = plan.at("waypoints");
+  ASSERT_GE(wps.size(), 3u);
+  EXPECT_EQ(wps.front().at("kind"), "takeoff");
+  EXPECT_EQ(wps.back().at("kind"), "land");
+  int views = 0;
+  double last_eta = -1;
+  for (const auto& w : wps) {
+    views += w.at("kind") == "view" ? 1 : 0;
+    EXPECT_GE(w.at("eta_s").get<double>(), last_eta);
+    last_eta = w.at("eta_s").get<double>();
+  }
+  EXPECT_EQ(views, 40);  // the default budget fits into 1200 s
+  // Lands at the start (0, -23, 0) within the time limit minus the reserve.
+  const auto& land = wps.back().at("position_m");
+  EXPECT_NEAR(land[0].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(land[1].get<double>(), -23.0, 1e-9);
+  EXPECT_NEAR(land[2].get<double>(), 0.0, 1e-9);
+  EXPECT_LE(last_eta, 1200.0 - 30.0);
+  // `vantage export --plan DIR` reads it back.
+  const Outcome e =
+      runVantage("export --plan " + dir + "/out --format wpl --out " + dir + "/again.waypoints");
+  EXPECT_EQ(e.code, 0) << e.out;
+}
+
+TEST(PlanCommand, TheSurveyIsCutForTheReturnHome) {
+  const std::string dir = tempDir("plan_short");
+  writeFile(dir + "/m.yaml", "mission:\n  time_limit_s: 300.0\n");
+  const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json plan = loadJson(dir + "/out/plan.json");
+  const auto& wps = plan.at("waypoints");
+  int views = 0;
+  for (const auto& w : wps) views += w.at("kind") == "view" ? 1 : 0;
+  EXPECT_GT(views, 0);
+  EXPECT_LT(views, 40);
+  EXPECT_LE(wps.back().at("eta_s").get<double>(), 300.0 - 30.0);
+  // Each waypoint's margin is the limit minus its eta and its time home.
+  for (const auto& w : wps)
+    EXPECT_NEAR(w.at("margin_s").get<double>(),
+                300.0 - w.at("eta_s").get<double>() - w.at("time_home_s").get<double>(), 1e-6);
+}
+
+TEST(PlanCommand, WithAMeshPriorAndNoBoxTheBoxIsThePriorPlusTwoMetres) {
+  const std::string dir = tempDir("plan_prior");
+  // A 4 m cube on the ground at the origin (ASCII PLY).
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
+      "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int k = 0; k < 8; ++k)
+    ply += std::to_string((k & 1) ? 2 : -2) + " " + std::to_string((k & 2) ? 2 : -2) + " " +
+           std::to_string((k & 4) ? 4 : 0) + "\n";
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& f : faces)
+    ply += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) +
+           "\n";
+  writeFile(dir + "/cube.ply", ply);
+  writeFile(dir + "/m.yaml",
+            "mission:\n  max_views: 3\ncamera:\n  render_image_size_px: 32\n  frame_rate_hz: 0.5\n"
+            "candidates:\n  count: 10\ngain:\n  rays_per_axis: 16\n");
+  const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir +
+                               "/cube.ply --out " + dir + "/out");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("exploration simulated on the prior"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir + "/out/mission.plan"));
+  const nlohmann::json plan = loadJson(dir + "/out/plan.json");
+  int views = 0;
+  for (const auto& w : plan.at("waypoints")) views += w.at("kind") == "view" ? 1 : 0;
+  EXPECT_GE(views, 1);
+  EXPECT_LE(views, 3);
+  // run.yaml holds the box: the cube's extents + 2 m on every side and above, z from 0.
+  const std::string run = readBytes(dir + "/out/run.yaml");
+  EXPECT_NE(run.find("box_min_m: [-4.0, -4.0, 0.0]"), std::string::npos) << run.substr(0, 400);
+  EXPECT_NE(run.find("box_max_m: [4.0, 4.0, 6.0]"), std::string::npos);
+}
+
+// Mission validation: each case has its own message and exit code 2.
+struct BadMission {
+  const char* name;
+  const char* yaml;
+  const char* message;
+};
+
+class PlanRejects : public testing::TestWithParam<BadMission> {};
+
+TEST_P(PlanRejects, WithItsOwnMessage) {
+  const BadMission& c = GetParam();
+  const std::string dir = tempDir(std::string("bad_") + c.name);
+  writeFile(dir + "/m.yaml", c.yaml);
+  const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), c.message) << r.out;
+  EXPECT_FALSE(fs::exists(dir + "/out/plan.json"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PlanRejects,
+    testing::Values(
+        BadMission{
+            "box_below_ground",
+            "mission:\n  box_min_m: [-5.0, -5.0, -10.0]\n  box_max_m: [5.0, 5.0, 0.0]\n",
+            "mission.box_max_m = [5, 5, 0]: the box is below ground (its top must be above z = 0, "
+            "the home's height)"},
+        BadMission{"short_time_limit", "mission:\n  time_limit_s: 20.0\n",
+                   "mission.time_limit_s = 20: shorter than take-off and landing (2 * "
+                   "mission.min_altitude_m / mission.cruise_speed_mps + mission.reserve_s = 34 s)"},
+        BadMission{
+            "home_outside_area",
+            // A 0.002 degree square about 1 km north of home.
+            "area:\n  polygon_latlon: \"50.735,7.085; 50.735,7.087; 50.737,7.087; 50.737,7.085\"\n"
+            "mission:\n  box_min_m: [-5.0, -5.0, 0.0]\n  box_max_m: [5.0, 5.0, 10.0]\n",
+            "mission.start_m = [0, -23, 0]: the home (start) point is outside the flight area "
+            "polygon"},
+        BadMission{
+            "self_intersecting_polygon",
+            // A bow tie around home: edges 0-1 and 2-3 cross.
+            "area:\n  polygon_latlon: \"50.725,7.085; 50.727,7.087; 50.725,7.087; 50.727,7.085\"\n",
+            "flight area area.polygon_latlon: edge 0-1 crosses edge 2-3: the polygon must not "
+            "intersect itself"}),
+    [](const testing::TestParamInfo<BadMission>& i) { return std::string(i.param.name); });
+
+TEST(PlanCommand, APolygonGivesTheBoxAndTheGeofence) {
+  const std::string dir = tempDir("plan_polygon");
+  // About 50 m east-west by 60 m north-south around home (5 m south of it to 55 m north).
+  writeFile(
+      dir + "/m.yaml",
+      "area:\n  polygon_latlon: \"50.725955,7.085945; 50.725955,7.086655; 50.726495,7.086655; "
+      "50.726495,7.085945\"\n  max_height_m: 20.0\nmission:\n  max_views: 12\n");
+  const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json plan = loadJson(dir + "/out/plan.json");
+  double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+  for (const auto& p : plan.at("geofence_m")) {
+    xmin = std::min(xmin, p[0].get<double>()), xmax = std::max(xmax, p[0].get<double>());
+    ymin = std::min(ymin, p[1].get<double>()), ymax = std::max(ymax, p[1].get<double>());
+  }
+  EXPECT_EQ(plan.at("geofence_m").size(), 4u);
+  // World frame: home (the start) is at (0, -23).
+  EXPECT_NEAR(xmin, -25.0, 0.2);
+  EXPECT_NEAR(xmax, 25.0, 0.2);
+  EXPECT_NEAR(ymin, -23.0 - 5.0, 0.2);
+  EXPECT_NEAR(ymax, -23.0 + 55.0, 0.2);
+  for (const auto& w : plan.at("waypoints")) {
+    const auto& p = w.at("position_m");
+    EXPECT_GE(p[0].get<double>(), xmin);
+    EXPECT_LE(p[0].get<double>(), xmax);
+    EXPECT_GE(p[1].get<double>(), ymin);
+    EXPECT_LE(p[1].get<double>(), ymax);
+  }
+  // The box is the rectangle inset by offset 5 + clearance 1 + 1 m, 0 to 20 m high.
+  const std::string run = readBytes(dir + "/out/run.yaml");
+  EXPECT_NE(run.find("box_max_m: [18."), std::string::npos) << run.substr(0, 300);
+}
+
+TEST(IntegrateCommand, NeedsAMissionToCreateAMap) {
+  const std::string dir = tempDir("integrate_nomission");
+  renderHouse(dir + "/f", "0,-14,5,90");
+  const Outcome r = runVantage("integrate --map " + dir + "/map " + dir + "/f/depth.png");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), "--map " + dir +
+                                  "/map: no such map (no .ot or .vmap); give --mission to create "
+                                  "a new empty map over the mission box");
+}
+
+// One replanning step: render, integrate into a new map, ask for the next view.
+TEST(Replanning, RenderIntegrateNextEndToEnd) {
+  const std::string dir = tempDir("e2e");
+  const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
+  renderHouse(dir + "/f1", "0,-14,5,90");
+  renderHouse(dir + "/f2", "6,-13,5,110");
+  Outcome r = runVantage("integrate --map " + dir + "/map --mission " + mission + " " + dir +
+                         "/f1/depth.png " + dir + "/f2/depth.json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir + "/map.ot"));
+  EXPECT_TRUE(fs::exists(dir + "/map.vmap"));
+  writeFile(dir + "/state.json",
+            R"({"position_m": [0, -14, 5], "elapsed_s": 30, "direction_of_motion": [0, 1, 0]})");
+  r = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir +
+                     "/state.json --count 2 --out " + dir + "/rest",
+                 false);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("views").size(), 2u);
+  const auto& v = j.at("views")[0];
+  const auto& p = v.at("pose").at("position_m");
+  // On the hull (offset 5 m) around the known structure: outside the house, inside the bounds.
+  EXPECT_GE(p[2].get<double>(), 2.0);
+  EXPECT_FALSE(std::abs(p[0].get<double>()) < 8.0 && std::abs(p[1].get<double>()) < 6.0);
+  const auto& path = v.at("path_m");
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_NEAR(path[0][0].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(path[0][1].get<double>(), -14.0, 1e-9);
+  // The utility is the scaled gain minus the total cost; the first beats the second.
+  EXPECT_GE(v.at("utility").get<double>(), j.at("views")[1].at("utility").get<double>());
+  const auto& cost = v.at("cost");
+  EXPECT_GT(cost.at("total").get<double>(), 0.0);
+  EXPECT_GT(v.at("return_time_s").get<double>(), 0.0);
+  EXPECT_GT(j.at("t_critical_s").get<double>(), 30.0);
+  EXPECT_FALSE(j.at("time_cost_active").get<bool>());
+  EXPECT_LT(j.at("decision_wall_s").get<double>(), 5.0);
+  // The remaining mission: from the vehicle, the two views, then home and land.
+  const nlohmann::json rest = loadJson(dir + "/rest/plan.json");
+  const auto& wps = rest.at("waypoints");
+  EXPECT_EQ(wps.back().at("kind"), "land");
+  EXPECT_NEAR(wps.front().at("eta_s").get<double>(), 30.0, 1e-9);
+  int views = 0;
+  for (const auto& w : wps) views += w.at("kind") == "view" ? 1 : 0;
+  EXPECT_EQ(views, 2);
+  EXPECT_TRUE(fs::exists(dir + "/rest/mission.plan"));
+}
+
+// Frames that must be rejected, each with the map on disk left byte for byte as it was.
+TEST(IntegrateCommand, BadFramesLeaveTheMapUntouched) {
+  const std::string dir = tempDir("badframes");
+  const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
+  renderHouse(dir + "/ok", "0,-14,5,90");
+  ASSERT_EQ(runVantage("integrate --map " + dir + "/map --mission " + mission + " " + dir +
+                       "/ok/depth.json")
+                .code,
+            0);
+  const std::string ot = readBytes(dir + "/map.ot"), vmap = readBytes(dir + "/map.vmap");
+
+  // Far outside the box: 200 m east.
+  renderHouse(dir + "/far", "200,0,5,180");
+  Outcome r = runVantage("integrate --map " + dir + "/map " + dir + "/ok/depth.json " + dir +
+                         "/far/depth.png");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(errorLine(r.out).find(
+                dir + "/far/depth.png: the sensor origin [200, 0, 5] is 189.76 m from the box, "
+                      "beyond the max range 20 m"),
+            std::string::npos)
+      << r.out;
+
+  // A depth PNG whose size disagrees with its JSON.
+  renderHouse(dir + "/small", "0,-14,5,90", 24);
+  fs::create_directories(dir + "/mixed");
+  fs::copy_file(dir + "/ok/depth.json", dir + "/mixed/depth.json");
+  fs::copy_file(dir + "/small/depth.png", dir + "/mixed/depth.png");
+  r = runVantage("integrate --map " + dir + "/map " + dir + "/mixed/depth.png");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(errorLine(r.out).find("24x24"), std::string::npos) << r.out;
+
+  // A pose with NaN (written as null).
+  nlohmann::json j = loadJson(dir + "/ok/depth.json");
+  j["pose"]["position_m"][0] = nullptr;
+  fs::create_directories(dir + "/nan");
+  fs::copy_file(dir + "/ok/depth.png", dir + "/nan/depth.png");
+  writeFile(dir + "/nan/depth.json", j.dump());
+  r = runVantage("integrate --map " + dir + "/map " + dir + "/nan/depth.json");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(errorLine(r.out).find(
+                dir + "/nan/depth.json: field \"pose.position_m[0]\" is not a finite number"),
+            std::string::npos)
+      << r.out;
+
+  EXPECT_EQ(readBytes(dir + "/map.ot"), ot);
+  EXPECT_EQ(readBytes(dir + "/map.vmap"), vmap);
+}
+
+TEST(PlanCommand, ASavedMapIsAPrior) {
+  const std::string dir = tempDir("plan_map_prior");
+  const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
+  renderHouse(dir + "/f", "0,-14,5,90");
+  ASSERT_EQ(runVantage("integrate --map " + dir + "/map --mission " + mission + " " + dir +
+                       "/f/depth.json")
+                .code,
+            0);
+  writeFile(dir + "/small.yaml",
+            "mission:\n  max_views: 2\ncamera:\n  render_image_size_px: 32\n  frame_rate_hz: 0.5\n"
+            "candidates:\n  count: 10\ngain:\n  rays_per_axis: 16\n");
+  const Outcome r = runVantage("plan --mission " + dir + "/small.yaml --prior " + dir +
+                               "/map.ot --out " + dir + "/out");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("exploration simulated on the prior"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir + "/out/plan.json"));
+  // A map file that is not one: exit 3.
+  writeFile(dir + "/bad.vmap", "junk");
+  writeFile(dir + "/bad.ot", "junk");
+  const Outcome bad = runVantage("plan --prior " + dir + "/bad.ot --out " + dir + "/out2");
+  EXPECT_EQ(bad.code, 3) << bad.out;
+  EXPECT_NE(errorLine(bad.out).find(dir + "/bad."), std::string::npos) << bad.out;
+}
+
+TEST(NextCommand, RejectsBadStatesAndBadMaps) {
+  const std::string dir = tempDir("badnext");
+  const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
+  renderHouse(dir + "/ok", "0,-14,5,90");
+  ASSERT_EQ(runVantage("integrate --map " + dir + "/map --mission " + mission + " " + dir +
+                       "/ok/depth.json")
+                .code,
+            0);
+  writeFile(dir + "/nofield.json", R"({"position_m": [0, -14, 5]})");
+  Outcome r = runVantage("next --map " + dir + "/map --state " + dir + "/nofield.json");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(errorLine(r.out), dir + "/nofield.json: field \"elapsed_s\" is missing");
+  writeFile(dir + "/nan.json", R"({"position_m": [0, null, 5], "elapsed_s": 3})");
+  r = runVantage("next --map " + dir + "/map --state " + dir + "/nan.json");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(
+      errorLine(r.out),
+      dir + "/nan.json: field \"position_m\" must hold three finite numbers (got [0,null,5])");
+
+  // A truncated map file and a foreign one: exit 3, named.
+  const std::string vmap = readBytes(dir + "/map.vmap");
+  writeFile(dir + "/trunc.ot", readBytes(dir + "/map.ot"));
+  writeFile(dir + "/trunc.vmap", vmap.substr(0, vmap.size() / 2));
+  writeFile(dir + "/good.json", R"({"position_m": [0, -14, 5], "elapsed_s": 3})");
+  r = runVantage("next --map " + dir + "/trunc --state " + dir + "/good.json");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(errorLine(r.out).find(dir + "/trunc."), std::string::npos) << r.out;
+  writeFile(dir + "/foreign.ot", "# not an octree\n");
+  writeFile(dir + "/foreign.vmap", "hello");
+  r = runVantage("next --map " + dir + "/foreign --state " + dir + "/good.json");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(errorLine(r.out).find(dir + "/foreign."), std::string::npos) << r.out;
+}
+
+// A session child process with pipes on its stdin and stdout.
+struct Session {
+  pid_t pid = -1;
+  int to = -1, from = -1;
+  std::string buffered;
+
+  explicit Session(const std::vector<std::string>& args) {
+    int in[2], out[2];
+    if (pipe(in) != 0 || pipe(out) != 0) return;
+    pid = fork();
+    if (pid == 0) {
+      dup2(in[0], 0);
+      dup2(out[1], 1);
+      close(in[1]);
+      close(out[0]);
+      std::vector<char*> argv;
+      argv.push_back(const_cast<char*>(VANTAGE_BINARY));
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(VANTAGE_BINARY, argv.data());
+      _exit(127);
+    }
+    close(in[0]);
+    close(out[1]);
+    to = in[1];
+    from = out[0];
+  }
+  void send(const std::string& line) {
+    const std::string l = line + "\n";
+    ASSERT_EQ(write(to, l.data(), l.size()), static_cast<ssize_t>(l.size()));
+  }
+  std::string readLine() {
+    while (true) {
+      const auto nl = buffered.find('\n');
+      if (nl != std::string::npos) {
+        std::string line = buffered.substr(0, nl);
+        buffered.erase(0, nl + 1);
+        return line;
+      }
+      char buf[4096];
+      const ssize_t n = read(from, buf, sizeof buf);
+      if (n <= 0) return "";
+      buffered.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  int finish() {
+    close(to);
+    close(from);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return status;
+  }
+};
+
+TEST(SessionCommand, ResumesAfterBeingKilled) {
+  const std::string dir = tempDir("session");
+  const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
+  renderHouse(dir + "/f1", "0,-14,5,90");
+  renderHouse(dir + "/f2", "6,-13,5,110");
+  const std::string f1 = R"({"type":"frame","depth_png":")" + dir +
+                         R"(/f1/depth.png","depth_json":")" + dir + R"(/f1/depth.json"})";
+  const std::string f2 = R"({"type":"cloud","ply":")" + dir + R"(/f2/cloud.ply"})";
+  {
+    Session s({"session", "--map", dir + "/map", "--mission", mission});
+    ASSERT_GT(s.pid, 0);
+    EXPECT_EQ(nlohmann::json::parse(s.readLine()).at("resumed"), false);
+    s.send(f1);
+    EXPECT_EQ(s.readLine(), R"({"frames":1,"type":"ack"})");
+    s.send("this is not json");
+    EXPECT_EQ(nlohmann::json::parse(s.readLine()).at("type"), "error");
+    s.send(R"({"type":"frame","depth_json":")" + dir + R"(/missing.json"})");
+    EXPECT_EQ(nlohmann::json::parse(s.readLine()).at("type"), "error");
+    s.send(f2);
+    EXPECT_EQ(s.readLine(), R"({"frames":2,"type":"ack"})");
+    kill(s.pid, SIGKILL);
+    const int status = s.finish();
+    EXPECT_TRUE(WIFSIGNALED(status));
+  }
+  // The same two frames through `vantage integrate` give the same map bytes.
+  ASSERT_EQ(runVantage("integrate --map " + dir + "/ref --mission " + mission + " " + dir +
+                       "/f1/depth.png " + dir + "/f2/cloud.ply")
+                .code,
+            0);
+  EXPECT_EQ(readBytes(dir + "/map.ot"), readBytes(dir + "/ref.ot"));
+  EXPECT_TRUE(fs::exists(dir + "/map.ot.prev"));  // the previous checkpoint
+  {
+    Session s({"session", "--map", dir + "/map", "--mission", mission});
+    const nlohmann::json ready = nlohmann::json::parse(s.readLine());
+    EXPECT_EQ(ready.at("resumed"), true);
+    s.send(R"({"type":"next","state":{"position_m":[0,-14,5],"elapsed_s":40},"count":1})");
+    const nlohmann::json next = nlohmann::json::parse(s.readLine());
+    EXPECT_EQ(next.at("type"), "next");
+    EXPECT_EQ(next.at("views").size(), 1u);
+    s.send(R"({"type":"quit"})");
+    EXPECT_EQ(nlohmann::json::parse(s.readLine()).at("type"), "bye");
+    const int status = s.finish();
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+}
+
+}  // namespace
