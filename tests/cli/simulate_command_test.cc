@@ -1,0 +1,152 @@
+// vantage simulate and compare end to end on a bundled scene, at low resolution so they run fast.
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string out;
+};
+
+Outcome runVantage(const std::string& args) {
+  const std::string cmd = std::string(VANTAGE_BINARY) + " " + args + " 2>&1 < /dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::vector<std::vector<std::string>> csv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+double num(const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); }
+
+// Small but complete: 3 views, 32 px frames at 2 Hz, 30 candidates, 16 x 16 rays (gain scaled by
+// 16 to keep the default balance of 64 x 64 rays).
+const std::string kSmall =
+    "--scene gz_house_1 --size 32 --frame-rate 2 --candidates 30 --rays 16 --seed 7 -q --config " + std::string(VANTAGE_TEST_DATA_DIR) + "/small_sim.yaml";
+
+TEST(SimulateCommand, WritesEveryOutputWithTheDocumentedColumns) {
+  const std::string dir = testing::TempDir() + "/sim_a";
+  const Outcome r = runVantage("simulate " + kSmall + " --views 3 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = csv(dir + "/metrics.csv");
+  ASSERT_GE(m.size(), 3u) << r.out;  // header + at least 2 views
+  const std::vector<std::string> required = {
+      "view", "mission_time_s", "decision_wall_s", "decision_cpu_s", "path_length_m",
+      "global_uncertainty", "explored_voxels", "surface_observed_frac", "surface_good_frac",
+      "direction_change_deg", "gain", "cost", "utility", "t_critical_s", "return_time_s", "margin_s"};
+  std::vector<int> col;
+  for (const auto& name : required) {
+    int c = -1;
+    for (std::size_t i = 0; i < m[0].size(); ++i)
+      if (m[0][i] == name) c = static_cast<int>(i);
+    ASSERT_GE(c, 0) << name;
+    col.push_back(c);
+  }
+  for (std::size_t i = 2; i < m.size(); ++i) {
+    ASSERT_EQ(m[i].size(), m[0].size());
+    // Explored voxels never decrease; the uncertainty may rise only where voxels believed free
+    // turn out occupied (each at most sigma_max^2, i.e. 1/N of the measure): bound it by 1 %.
+    EXPECT_GE(num(m[i][col[6]]), num(m[i - 1][col[6]]));
+    EXPECT_LE(num(m[i][col[5]]), num(m[i - 1][col[5]]) + 0.01);
+    EXPECT_GE(num(m[i][col[4]]), num(m[i - 1][col[4]]));  // path length accumulates
+  }
+  EXPECT_LT(num(m.back()[col[5]]), 1.0);
+  EXPECT_GT(num(m.back()[col[7]]), 0.05);  // some of the house's surface was observed
+
+  for (const std::string f : {"trajectory.csv", "viewpoints.csv"}) {
+    const auto t = csv(dir + "/" + f);
+    ASSERT_GE(t.size(), 2u) << f;
+    EXPECT_EQ(t[0], (std::vector<std::string>{"t_s", "x_m", "y_m", "z_m", "yaw_deg", "pitch_deg"}));
+  }
+  std::ifstream sj(dir + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(sj);
+  EXPECT_EQ(summary.at("views").get<int>(), static_cast<int>(m.size()) - 1);
+  EXPECT_TRUE(summary.at("landed").get<bool>());
+  // Safety: the flown path never came closer to the mesh itself than the 1 m clearance.
+  EXPECT_GE(summary.at("min_clearance_to_mesh_m").get<double>(), 1.0);
+  std::ifstream mj(dir + "/metrics.json");
+  EXPECT_EQ(nlohmann::json::parse(mj).size(), m.size() - 1);
+  for (const std::string f : {"run.yaml", "map.ot", "map.vmap", "map.bt", "uncertainty.svg",
+                              "explored.svg", "path_length.svg", "direction_histogram.svg",
+                              "path_top.svg", "path_side.svg", "mission/mission.plan",
+                              "mission/mission.waypoints", "mission/mission.kml"}) {
+    std::ifstream in(dir + "/" + f);
+    EXPECT_TRUE(in.good()) << f;
+  }
+  // run.yaml replays: it is a valid mission file.
+  EXPECT_EQ(runVantage("config --check " + dir + "/run.yaml").code, 0);
+}
+
+TEST(SimulateCommand, SameSeedSameMetricsApartFromTiming) {
+  const std::string a = testing::TempDir() + "/sim_s1", b = testing::TempDir() + "/sim_s2";
+  ASSERT_EQ(runVantage("simulate " + kSmall + " --views 3 --threads 2 --out " + a).code, 0);
+  ASSERT_EQ(runVantage("simulate " + kSmall + " --views 3 --threads 1 --out " + b).code, 0);
+  const auto ma = csv(a + "/metrics.csv"), mb = csv(b + "/metrics.csv");
+  ASSERT_EQ(ma.size(), mb.size());
+  for (std::size_t i = 0; i < ma.size(); ++i) {
+    ASSERT_EQ(ma[i].size(), mb[i].size());
+    for (std::size_t c = 0; c < ma[i].size(); ++c) {
+      if (ma[0][c] == "decision_wall_s" || ma[0][c] == "decision_cpu_s") continue;
+      EXPECT_EQ(ma[i][c], mb[i][c]) << ma[0][c] << " row " << i;
+    }
+  }
+}
+
+TEST(SimulateCommand, ShortTimeLimitReturnsHomeBeforeTheLimit) {
+  const std::string dir = testing::TempDir() + "/sim_t";
+  const Outcome r = runVantage("simulate " + kSmall + " --views 40 --time-limit 90 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream sj(dir + "/summary.json");
+  const nlohmann::json s = nlohmann::json::parse(sj);
+  EXPECT_EQ(s.at("status").get<std::string>(), "returned_home") << s.dump();
+  EXPECT_TRUE(s.at("landed").get<bool>());
+  EXPECT_LE(s.at("landing_time_s").get<double>(), 90.0);
+}
+
+TEST(SimulateCommand, BadSceneAndBadFlags) {
+  EXPECT_EQ(runVantage("simulate --scene no_such_scene --out /tmp/x").code, 3);
+  EXPECT_EQ(runVantage("simulate --scene gz_house_1 --time-limit -5 --out /tmp/x").code, 2);
+  EXPECT_EQ(runVantage("simulate --scene gz_house_1 --method nope --out /tmp/x").code, 2);
+}
+
+TEST(CompareCommand, TwoMethodsOneStartWritesTablesAndFigures) {
+  const std::string dir = testing::TempDir() + "/cmp";
+  const Outcome r = runVantage(
+      "compare --scene gz_house_1 --methods expected_uncertainty,proximity_count --starts 1 "
+      "--views 2 --size 32 --frame-rate 2 --candidates 20 --rays 16 --config " +
+      std::string(VANTAGE_TEST_DATA_DIR) + "/small_sim.yaml --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const std::string f : {"expected_uncertainty_per_view.csv", "proximity_count_per_view.csv",
+                              "fig7a_uncertainty.svg", "fig8_direction_histogram.svg",
+                              "fig10_uncertainty_vs_time.svg", "summary.md"}) {
+    std::ifstream in(dir + "/" + f);
+    EXPECT_TRUE(in.good()) << f;
+  }
+}
+
+}  // namespace

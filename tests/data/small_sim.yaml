@@ -1,0 +1,4 @@
+# Small settings for fast end-to-end tests: 16 x 16 rays see 1/16 of what 64 x 64 rays see,
+# so the gain is scaled by 16 to keep the default balance between gain and cost.
+gain:
+  gain_scale: 16.0
