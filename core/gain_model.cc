@@ -129,9 +129,27 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   s.stamp = stamp;
   s.shift = &f.shift_m;
   s.res = f.res;
+  // The grid's bounds in the DDA frame: each ray is walked only from just before it enters the
+  // box (space outside the box adds nothing), which saves the steps of views outside the box.
+  const Eigen::Vector3d lo = f.key_offset.cast<double>() * f.res;
+  const Eigen::Vector3d hi = lo + Eigen::Vector3d(nx, ny, nz) * f.res;
   for (const auto& d : rays) {
     const Eigen::Vector3f dir = (R * d).cast<float>();
     const Eigen::Vector3f e = o + dir * range;
+    double t0 = 0.0, t1 = range;
+    for (int a = 0; a < 3 && t0 <= t1; ++a) {
+      const double oa = o[a], da = dir[a];
+      if (std::abs(da) < 1e-12) {
+        if (oa < lo[a] || oa > hi[a]) t0 = t1 + 1.0;
+        continue;
+      }
+      const double ta = (lo[a] - oa) / da, tb = (hi[a] - oa) / da;
+      t0 = std::max(t0, std::min(ta, tb));
+      t1 = std::min(t1, std::max(ta, tb));
+    }
+    if (t0 > t1) continue;  // the ray never meets the box
+    const double t_start = std::max(0.0, t0 - f.res);  // start one voxel outside: same voxels inside
+    const Eigen::Vector3f start = t_start > 0 ? Eigen::Vector3f(o + dir * static_cast<float>(t_start)) : o;
     typename Policy::Ray ray;
     policy.beginRay(ray);
     bool entered = false;
@@ -151,7 +169,7 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
       return policy.visit(s, ray, frame);
     };
     if constexpr (kSkipFree) {
-      detail::walkOctoRaySkipping(f, o, e, [&](int kx, int ky, int kz) {
+      detail::walkOctoRaySkipping(f, start, e, [&](int kx, int ky, int kz) {
         const int ix = kx - ox, iy = ky - oy, iz = kz - oz;
         if (static_cast<unsigned>(ix) < static_cast<unsigned>(nx) &&
             static_cast<unsigned>(iy) < static_cast<unsigned>(ny) &&
@@ -167,7 +185,7 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
         return visit(kx, ky, kz) ? 0 : -1;
       });
     } else {
-      detail::walkOctoRay(f, o, e, visit);
+      detail::walkOctoRay(f, start, e, visit);
     }
     policy.endRay(ray, frame);
   }
