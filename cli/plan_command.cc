@@ -17,6 +17,7 @@
 #include "cli/survey_router.h"
 #include "core/error.h"
 #include "core/flight_area.h"
+#include "io/atomic_file.h"
 #include "io/map_io.h"
 #include "io/scene.h"
 #include "io/sim_sensor.h"
@@ -26,13 +27,6 @@ namespace vantage::cli {
 
 namespace {
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  if (s.size() < suffix.size()) return false;
-  for (std::size_t i = 0; i < suffix.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
-      return false;
-  return true;
-}
 
 bool exists(const std::string& path) {
   struct stat st {};
@@ -83,7 +77,7 @@ io::Scene sceneFromMap(const std::string& path) {
 // The occupied leaves of an OctoMap file as cubes (leaves below one voxel above z = 0 left out).
 io::Scene sceneFromOctoMap(const std::string& path) {
   std::unique_ptr<octomap::OcTree> tree;
-  if (endsWith(path, ".bt")) {
+  if (io::hasSuffix(path, ".bt")) {
     tree = std::make_unique<octomap::OcTree>(0.1);
     if (!tree->readBinary(path))
       throw InputError(path + ": not a readable OctoMap binary (.bt) file");
@@ -107,9 +101,9 @@ io::Scene sceneFromOctoMap(const std::string& path) {
 }
 
 io::Scene loadPrior(const std::string& path) {
-  if (endsWith(path, ".vmap") || (endsWith(path, ".ot") && exists(io::mapStem(path) + ".vmap")))
+  if (io::hasSuffix(path, ".vmap") || (io::hasSuffix(path, ".ot") && exists(io::mapStem(path) + ".vmap")))
     return sceneFromMap(path);
-  if (endsWith(path, ".bt") || endsWith(path, ".ot")) return sceneFromOctoMap(path);
+  if (io::hasSuffix(path, ".bt") || io::hasSuffix(path, ".ot")) return sceneFromOctoMap(path);
   if (!exists(path) && exists(path + ".vmap")) return sceneFromMap(path);
   return io::loadScene(path);  // a mesh file or a bundled scene name
 }

@@ -28,15 +28,6 @@ bool fileExists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string vec3Text(const Eigen::Vector3d& v) { return formatValue(v); }
 
@@ -163,13 +154,12 @@ double FrameInput::max_range_m() const { return is_cloud ? cloud.max_range_m : d
 FrameInput readFrameInput(const std::string& path) {
   FrameInput f;
   f.file = path;
-  const std::string l = lower(path);
-  if (endsWith(l, ".ply")) {
+  if (io::hasSuffix(path, ".ply")) {
     f.is_cloud = true;
     f.cloud = io::readPointCloudPly(path);
-  } else if (endsWith(l, ".json")) {
+  } else if (io::hasSuffix(path, ".json")) {
     f = readDepthInput(path, "");
-  } else if (endsWith(l, ".png")) {
+  } else if (io::hasSuffix(path, ".png")) {
     const std::string json = path.substr(0, path.size() - 4) + ".json";
     if (!fileExists(json))
       throw InputError(path + ": no metadata " + json +

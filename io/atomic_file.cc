@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -63,6 +64,14 @@ void makeDirectories(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create directory: " + ec.message());
+}
+
+bool hasSuffix(const std::string& path, const std::string& lower_suffix) {
+  if (path.size() < lower_suffix.size()) return false;
+  const std::size_t offset = path.size() - lower_suffix.size();
+  for (std::size_t i = 0; i < lower_suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(path[offset + i])) != lower_suffix[i]) return false;
+  return true;
 }
 
 }  // namespace vantage::io

@@ -12,4 +12,7 @@ std::string readFile(const std::string& path);
 // Creates `dir` and its parents (InputError on failure).
 void makeDirectories(const std::string& dir);
 
+// True when `path` ends with `lower_suffix` (given in lower case), ignoring case: ".PLY" = ".ply".
+bool hasSuffix(const std::string& path, const std::string& lower_suffix);
+
 }  // namespace vantage::io

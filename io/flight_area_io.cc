@@ -16,13 +16,6 @@
 namespace vantage::io {
 namespace {
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  if (s.size() < suffix.size()) return false;
-  for (std::size_t i = 0; i < suffix.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
-      return false;
-  return true;
-}
 
 bool parseNumber(const std::string& token, double& value) {
   if (token.empty()) return false;
@@ -201,14 +194,14 @@ std::vector<LatLon> parseGeoJsonPolygon(const std::string& text, const std::stri
 
 std::vector<LatLon> readPolygonFile(const std::string& path) {
   const std::string text = readFile(path);
-  if (endsWith(path, ".kml")) return parseKmlPolygon(text, path);
-  if (endsWith(path, ".geojson") || endsWith(path, ".json")) return parseGeoJsonPolygon(text, path);
+  if (hasSuffix(path, ".kml")) return parseKmlPolygon(text, path);
+  if (hasSuffix(path, ".geojson") || hasSuffix(path, ".json")) return parseGeoJsonPolygon(text, path);
   throw InputError(path + ": unknown polygon file type: use .kml, .geojson or .json");
 }
 
 std::vector<LatLon> readPolygonSpec(const std::string& spec) {
   std::error_code ec;
-  if (endsWith(spec, ".kml") || endsWith(spec, ".geojson") || endsWith(spec, ".json") ||
+  if (hasSuffix(spec, ".kml") || hasSuffix(spec, ".geojson") || hasSuffix(spec, ".json") ||
       std::filesystem::is_regular_file(spec, ec))
     return readPolygonFile(spec);
   return parseLatLonList(spec, "flight area \"" + spec + "\"");

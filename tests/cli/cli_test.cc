@@ -9,30 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli/run_vantage.h"
+
 namespace {
 
-struct Outcome {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-Outcome run(const std::string& args, const std::string& stdin_text = "") {
-  std::string cmd = std::string(VANTAGE_BINARY) + " " + args + " 2>&1";
-  std::string input_file;
-  if (!stdin_text.empty()) {
-    input_file = testing::TempDir() + "/stdin.txt";
-    std::ofstream(input_file) << stdin_text;
-    cmd += " < " + input_file;
-  } else {
-    cmd += " < /dev/null";
-  }
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 std::string writeTemp(const std::string& name, const std::string& text) {
   const std::string path = testing::TempDir() + "/" + name;
@@ -41,7 +21,7 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 }
 
 TEST(Cli, HelpListsSubcommandsAndExitsZero) {
-  const Outcome r = run("--help");
+  const Outcome r = runVantage("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("Subcommands:"), std::string::npos);
   EXPECT_NE(r.out.find("config"), std::string::npos);
@@ -49,41 +29,41 @@ TEST(Cli, HelpListsSubcommandsAndExitsZero) {
 }
 
 TEST(Cli, VersionExitsZero) {
-  const Outcome r = run("--version");
+  const Outcome r = runVantage("--version");
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.out.rfind("vantage ", 0), 0u);
 }
 
 TEST(Cli, UnknownSubcommandIsAUsageError) {
-  EXPECT_EQ(run("frobnicate").code, 2);
-  EXPECT_EQ(run("").code, 2);  // a subcommand is required
-  EXPECT_EQ(run("config --no-such-flag").code, 2);
+  EXPECT_EQ(runVantage("frobnicate").code, 2);
+  EXPECT_EQ(runVantage("").code, 2);  // a subcommand is required
+  EXPECT_EQ(runVantage("config --no-such-flag").code, 2);
 }
 
 TEST(Cli, PrintedDefaultsPassTheCheck) {
-  const Outcome defaults = run("config --print-defaults");
+  const Outcome defaults = runVantage("config --print-defaults");
   ASSERT_EQ(defaults.code, 0);
-  const Outcome check = run("config --check -", defaults.out);
+  const Outcome check = runVantage("config --check -", defaults.out);
   EXPECT_EQ(check.code, 0) << check.out;
   EXPECT_EQ(check.out, "<stdin>: ok\n");
 }
 
 TEST(Cli, BrokenYamlExitsTwoNamingFileAndLine) {
   const std::string path = writeTemp("broken.yaml", "mission:\n  time_limit_s: 100\n  box_min_m: [1, 2\n");
-  const Outcome r = run("config --check " + path);
+  const Outcome r = runVantage("config --check " + path);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("vantage: error: " + path + ":4: invalid YAML"), std::string::npos) << r.out;
 }
 
 TEST(Cli, BadValueExitsTwoWithTheRule) {
   const std::string path = writeTemp("bad.yaml", "mission:\n  time_limit_s: -5\n");
-  const Outcome r = run("config --check " + path);
+  const Outcome r = runVantage("config --check " + path);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "vantage: error: " + path + ":2: mission.time_limit_s = -5: must be > 0\n");
 }
 
 TEST(Cli, MissingFileIsAnInputError) {
-  const Outcome r = run("config --check /nonexistent/mission.yaml");
+  const Outcome r = runVantage("config --check /nonexistent/mission.yaml");
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.out, "vantage: error: /nonexistent/mission.yaml: no such file\n");
 }

@@ -10,25 +10,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli/run_vantage.h"
+
 #include "core/voxel_grid.h"
 #include "io/map_io.h"
 
 namespace {
 
-struct Outcome {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-Outcome runVantage(const std::string& args) {
-  const std::string cmd = std::string(VANTAGE_BINARY) + " " + args + " 2>&1 < /dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 std::vector<std::string> lines(const std::string& path) {
   std::ifstream in(path);

@@ -14,27 +14,14 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "tests/cli/run_vantage.h"
 #include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-Outcome runVantage(const std::string& args, bool with_stderr = true) {
-  const std::string cmd = std::string(VANTAGE_BINARY) + " " + args +
-                          (with_stderr ? " 2>&1" : " 2>/dev/null") + " < /dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 std::string tempDir(const std::string& name) {
   const fs::path p =

@@ -1,0 +1,38 @@
+#pragma once
+// Runs the vantage binary as an operator would, for the tests of tests/cli/.
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+struct Outcome {
+  int code;         // exit code (-1 when killed by a signal)
+  std::string out;  // standard output, plus standard error when asked
+};
+
+inline Outcome runVantage(const std::string& args, const std::string& stdin_text,
+                          bool with_stderr = true) {
+  std::string cmd = std::string(VANTAGE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  if (!stdin_text.empty()) {
+    const std::string input = testing::TempDir() + "/vantage_stdin.txt";
+    std::ofstream(input) << stdin_text;
+    cmd += " < " + input;
+  } else {
+    cmd += " < /dev/null";
+  }
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+inline Outcome runVantage(const std::string& args, bool with_stderr = true) {
+  return runVantage(args, std::string(), with_stderr);
+}
