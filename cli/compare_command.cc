@@ -41,6 +41,7 @@ Command addCompareCommand(CLI::App& app) {
             mission::Config base = effectiveConfig(args->sim, scene);
             base.mission.time_cost = false;         // MODEL 10: time-dependent cost off
             base.mission.return_guarantee = false;  // the paper's comparison runs without it
+            base.mission.stop_on_nonpositive_utility = false;  // every run flies its N views
             if (!args->sim.time_limit_s) base.mission.time_limit_s = 1e6;
 
             std::vector<std::string> methods;

@@ -441,7 +441,8 @@ struct Explorer::Impl {
         last_field = std::move(field);
         break;
       }
-      if (!gain_model->isBaseline() && c.utility <= 0 && !c.is_home) {
+      if (!gain_model->isBaseline() && c.utility <= 0 && !c.is_home &&
+          (mo.stop_on_nonpositive_utility || time_cost_active)) {
         // Time is what ends the mission when T(t) is on or the guarantee dropped candidates.
         const bool time_bound = time_cost_active || out_of_time > 0;
         status = time_bound ? MissionStatus::ReturnedHome : MissionStatus::NoCandidates;

@@ -84,6 +84,17 @@ TEST(Explorer, ShortMissionReducesUncertaintyAndStaysClear) {
   EXPECT_LT((r.plan.waypoints.back().position_m - c.mission.start_m).norm(), 1e-9);
 }
 
+TEST(Explorer, WithoutTheUtilityStopEveryViewIsFlown) {
+  Config c = smallConfig();
+  c.mission.max_views = 6;
+  c.mission.stop_on_nonpositive_utility = false;  // the paper's Eq. (5): always argmax U
+  SyntheticSensor sensor(building(), c.camera);
+  const MissionResult r = Explorer(c, sensor, {}, 2).run();
+  EXPECT_EQ(r.status, MissionStatus::ViewBudget) << r.reason;
+  EXPECT_EQ(r.views.size(), 6u);
+  EXPECT_TRUE(r.landed);
+}
+
 TEST(Explorer, SameSeedSameMission) {
   const Config c = smallConfig();
   SyntheticSensor s1(building(), c.camera), s2(building(), c.camera);
