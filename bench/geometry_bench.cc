@@ -1,48 +1,46 @@
-// Geometry costs per decision on a half-explored map of a box building the size of the bundled
-// scene gz_house_1 (16.5 x 12.9 x 7.7 m in its suggested box): hull rebuild, clearance field,
-// candidate sampling and 100 path queries between candidates.
+// Geometry costs per decision on a half-explored map of the bundled scene gz_house_1: hull
+// rebuild, clearance field, candidate sampling and 100 path queries between candidates.
 
 #include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
+#include "core/camera.h"
+#include "core/map_update.h"
 #include "core/voxel_grid.h"
 #include "geometry/candidates.h"
 #include "geometry/clearance.h"
 #include "geometry/hull.h"
 #include "geometry/path_planner.h"
+#include "io/scene.h"
+#include "io/sim_camera.h"
 
 namespace {
 
 using namespace vantage;
 using namespace vantage::geometry;
 
-bool inside(const Eigen::Vector3d& c, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  return (c.array() > lo.array()).all() && (c.array() < hi.array()).all();
-}
-
-// Observed half (y < 0): ground and the building's walls and roof occupied, air free. The other
-// half and the building's interior are still unknown.
+// The bundled scene gz_house_1 in its suggested box, half explored: the map after 12 simulated
+// depth frames (128 px) from the southern half of a circle around the house. The northern half
+// and the inside stay unknown.
 const VoxelGrid& halfExploredMap() {
   static const VoxelGrid grid = [] {
-    Box box;
-    box.min_m = {-10.24, -8.47, 0.0};
-    box.max_m = {10.24, 8.47, 9.69};
-    VoxelGrid g(box, MapOptions{});
-    const float occupied = g.occupiedThresholdLogOdds() + 2.0f, free_l = g.occupiedThresholdLogOdds() - 2.0f;
-    const Eigen::Vector3d lo(-8.245, -6.465, 0.0), hi(8.245, 6.465, 7.687);
-    const Eigen::Vector3d in_lo = lo + Eigen::Vector3d(0.5, 0.5, 0.0), in_hi = hi - Eigen::Vector3d::Constant(0.5);
-    for (std::int64_t i = 0; i < g.size(); ++i) {
-      const Eigen::Vector3d c = g.center(i);
-      if (c.y() >= 0.0) continue;  // unexplored half
-      if (c.z() < 0.5) {
-        g.setLogOdds(i, occupied);
-      } else if (inside(c, lo, hi)) {
-        if (!inside(c, in_lo, in_hi)) g.setLogOdds(i, occupied);
-      } else {
-        g.setLogOdds(i, free_l);
-      }
+    const io::Scene scene = io::loadScene("gz_house_1");
+    VoxelGrid g(scene.default_box, MapOptions{});
+    CameraOptions camera;
+    MapUpdater updater(MapOptions{}, camera);
+    io::DepthRenderer renderer(scene.mesh);
+    const Eigen::Vector2d axis = scene.default_box.center().head<2>();
+    for (int k = 0; k < 12; ++k) {
+      const double a = -kPi + kPi * (k + 0.5) / 12.0;  // angles in (-pi, 0): the south side
+      Pose pose;
+      pose.position_m = Eigen::Vector3d(axis.x() + 14.0 * std::cos(a), axis.y() + 12.0 * std::sin(a), 8.0);
+      pose.yaw_rad = yawTowardsAxis(pose.position_m, axis);
+      pose.pitch_rad = degToRad(camera.mount_pitch_deg);
+      updater.integrate(g, renderer.render(pose, camera, 128, 0));
     }
     return g;
   }();
