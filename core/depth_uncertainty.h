@@ -2,6 +2,9 @@
 // Depth uncertainty of a surface point from two views (Eq. 6-12) and the directional covariances
 // built from it (MODEL.md section 4). World frame, metres; variances in m^2.
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Core>
 
 namespace vantage {
@@ -37,6 +40,17 @@ Eigen::Matrix3d pairInformation(const Eigen::Vector3d& x, const Eigen::Vector3d&
 Eigen::Matrix3d pairInformation(const Eigen::Vector3d& x, const Eigen::Vector3d& c_i,
                                 const Eigen::Vector3d& c_k, const DepthModel& m);
 
+// The same information matrices as their parts, B = along d d^T + across (I - d d^T) (along =
+// 1 / sigma^2 on the ray, across = 1 / sigma_lat^2, d the unit ray from the view centre to x):
+// what the gain's rank-one CI (core/rank_one_ci.h) reads instead of the matrix.
+struct RankOneInformation {
+  Eigen::Vector3d d = Eigen::Vector3d::UnitZ();
+  double along = 1.0, across = 1.0;
+  Eigen::Matrix3d matrix() const;
+};
+RankOneInformation singleViewInformationParts(const Eigen::Vector3d& x, const Eigen::Vector3d& c,
+                                              const DepthModel& m);
+
 // MODEL 4: first sight from c: sigma_max^2 along the ray, sigma_lat^2 across it.
 Eigen::Matrix3d singleViewCovariance(const Eigen::Vector3d& x, const Eigen::Vector3d& c,
                                      double sigma_img_px, double focal_px, double sigma_max_sq);
@@ -44,5 +58,49 @@ Eigen::Matrix3d singleViewInformation(const Eigen::Vector3d& x, const Eigen::Vec
                                       double sigma_img_px, double focal_px, double sigma_max_sq);
 Eigen::Matrix3d singleViewInformation(const Eigen::Vector3d& x, const Eigen::Vector3d& c,
                                       const DepthModel& m);
+
+// ---- inline: the gain engine calls these per occupied voxel and stored view ----
+
+namespace detail {
+
+// Eq. (6)-(12) from xi = x - c_i and a = x - c_k. The triangle (c_i, c_k, x) has the parallax
+// angle theta at x (between xi and a), and gamma = pi - alpha - beta+ = theta - eps; the law of
+// sines in the triangle (c_k, x, x+) then gives |x+ - x| = |a| sin(eps) / sin(theta - eps), and
+// with |a| |xi| sin(theta - eps) = |a x xi| cos(eps) - (a . xi) sin(eps):
+//   sigma^2 = (|a|^2 |xi| sin(eps) / (|a x xi| cos(eps) - (a . xi) sin(eps)))^2,
+// one square root instead of the angles' (tests/core/depth_uncertainty_test.cc checks it against
+// the equations step by step).
+inline double depthVarianceOf(const Eigen::Vector3d& xi, const Eigen::Vector3d& a, double xi2, const DepthModel& m) {
+  const double smax = m.sigma_max_sq;
+  const double b2 = (xi - a).squaredNorm();  // |c_k - c_i|^2
+  const double a2 = a.squaredNorm();
+  if (!(b2 >= 1e-12) || !(xi2 > 0) || !(a2 > 0)) return smax;  // |b| < 1e-6 m, x at a centre
+  const double k2 = a.cross(xi).squaredNorm();  // (|a| |xi| sin theta)^2
+  // Parallel or anti-parallel viewing rays (x on the line through both centres): sin theta = 0.
+  if (!(k2 > 1e-18 * a2 * xi2)) return smax;
+  const double den = std::sqrt(k2) * m.cos_eps - a.dot(xi) * m.sin_eps;
+  if (!(den > 0)) return smax;  // gamma = theta - eps outside (0, pi)
+  const double s = a2 * m.sin_eps / den;
+  const double var = s * s * xi2;
+  if (!(var == var)) return smax;
+  return std::min(var, smax);
+}
+
+}  // namespace detail
+
+// pairInformation(x, c_i, c_k, m) as its parts.
+inline RankOneInformation pairInformationParts(const Eigen::Vector3d& x, const Eigen::Vector3d& c_i,
+                                               const Eigen::Vector3d& c_k, const DepthModel& m) {
+  const Eigen::Vector3d xi = x - c_i;
+  const double xi2 = xi.squaredNorm();
+  RankOneInformation r;
+  r.along = 1.0 / std::max(detail::depthVarianceOf(xi, x - c_k, xi2, m), 1e-12);
+  const double range = std::sqrt(xi2);
+  if (range > 1e-12) r.d = xi / range;
+  const double s = range * m.sigma_img_px / m.focal_px;  // lateralVariance
+  const double lat = std::max(s * s, 1e-12);
+  r.across = 1.0 / std::min(lat, m.sigma_max_sq);
+  return r;
+}
 
 }  // namespace vantage

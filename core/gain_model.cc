@@ -86,9 +86,9 @@ struct DenseSample {
     return Eigen::Vector3d((key[0] + 0.5) * res, (key[1] + 0.5) * res, (key[2] + 0.5) * res) + *shift;
   }
   std::int32_t slotOf() const { return st == VoxelState::Occupied ? g->slot(i) : -1; }
-  const double* cov6() const {
+  const double* covarianceEigen() const {
     const std::int32_t s = slotOf();
-    return s < 0 ? nullptr : g->covarianceArray().data() + 6 * static_cast<std::size_t>(s);
+    return s < 0 ? nullptr : g->covarianceEigenArray().data() + 12 * static_cast<std::size_t>(s);
   }
   const Eigen::Vector3f* views() const {
     const std::int32_t s = slotOf();
@@ -99,6 +99,28 @@ struct DenseSample {
     return s < 0 ? 0 : g->numViews(s);
   }
 };
+
+// Clips the ray o + t dir, t in [0, range], to the box [lo, hi]; false when it misses the box.
+// Otherwise `start` is one voxel before the entry point (or o inside the box): walking from there
+// meets the same voxels inside the box as walking from o.
+bool clipToBox(const Eigen::Vector3f& o, const Eigen::Vector3f& dir, float range, const Eigen::Vector3d& lo,
+               const Eigen::Vector3d& hi, double res, Eigen::Vector3f* start) {
+  double t0 = 0.0, t1 = range;
+  for (int a = 0; a < 3 && t0 <= t1; ++a) {
+    const double oa = o[a], da = dir[a];
+    if (std::abs(da) < 1e-12) {
+      if (oa < lo[a] || oa > hi[a]) t0 = t1 + 1.0;
+      continue;
+    }
+    const double ta = (lo[a] - oa) / da, tb = (hi[a] - oa) / da;
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+  }
+  if (t0 > t1) return false;
+  const double t_start = std::max(0.0, t0 - res);
+  *start = t_start > 0 ? Eigen::Vector3f(o + dir * static_cast<float>(t_start)) : o;
+  return true;
+}
 
 template <class Policy>
 double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vector<Eigen::Vector3d>& rays,
@@ -114,6 +136,7 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   typename Policy::Frame frame;
   frame.view_m = view.position_m;
   std::int64_t steps = 0;
+  // The paper's gain skips free space (the same voxels reach the policy, in fewer steps).
   constexpr bool kSkipFree = std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value;
   const std::uint8_t* free_distance = kSkipFree ? scratch.freeDistance(g) : nullptr;
   DenseSample s;
@@ -127,52 +150,38 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   const Eigen::Vector3d hi = lo + Eigen::Vector3d(nx, ny, nz) * f.res;
   for (const auto& d : rays) {
     const Eigen::Vector3f dir = (R * d).cast<float>();
-    const Eigen::Vector3f e = o + dir * range;
-    double t0 = 0.0, t1 = range;
-    for (int a = 0; a < 3 && t0 <= t1; ++a) {
-      const double oa = o[a], da = dir[a];
-      if (std::abs(da) < 1e-12) {
-        if (oa < lo[a] || oa > hi[a]) t0 = t1 + 1.0;
-        continue;
-      }
-      const double ta = (lo[a] - oa) / da, tb = (hi[a] - oa) / da;
-      t0 = std::max(t0, std::min(ta, tb));
-      t1 = std::min(t1, std::max(ta, tb));
-    }
-    if (t0 > t1) continue;  // the ray never meets the box
-    const double t_start = std::max(0.0, t0 - f.res);  // start one voxel outside: same voxels inside
-    const Eigen::Vector3f start = t_start > 0 ? Eigen::Vector3f(o + dir * static_cast<float>(t_start)) : o;
+    Eigen::Vector3f start;
+    if (!clipToBox(o, dir, range, lo, hi, f.res, &start)) continue;  // the ray never meets the box
     typename Policy::Ray ray;
     policy.beginRay(ray);
-    bool entered = false;
-    auto visit = [&](int kx, int ky, int kz) {
-      const int ix = kx - ox, iy = ky - oy, iz = kz - oz;
-      if (static_cast<unsigned>(ix) >= static_cast<unsigned>(nx) ||
-          static_cast<unsigned>(iy) >= static_cast<unsigned>(ny) ||
-          static_cast<unsigned>(iz) >= static_cast<unsigned>(nz))
-        return !entered;
-      entered = true;
-      ++steps;
-      s.i = ix + static_cast<std::int64_t>(nx) * (iy + static_cast<std::int64_t>(ny) * iz);
-      s.st = static_cast<VoxelState>(state[s.i]);
-      s.key[0] = kx;
-      s.key[1] = ky;
-      s.key[2] = kz;
-      return policy.visit(s, ray, frame);
-    };
+    const Eigen::Vector3f end = o + dir * range;
     if constexpr (kSkipFree) {
       const int offset[3] = {ox, oy, oz}, n[3] = {nx, ny, nz};
-      detail::walkGridSkipping(f, start, e, offset, n, free_distance, steps,
-                               [&](std::int64_t i, const int* key) {
-                                 s.i = i;
-                                 s.st = static_cast<VoxelState>(state[i]);
-                                 s.key[0] = key[0];
-                                 s.key[1] = key[1];
-                                 s.key[2] = key[2];
-                                 return policy.visit(s, ray, frame);
-                               });
+      detail::walkGridSkipping(f, start, end, offset, n, free_distance, steps, [&](std::int64_t i, const int* key) {
+        s.i = i;
+        s.st = static_cast<VoxelState>(state[i]);
+        s.key[0] = key[0];
+        s.key[1] = key[1];
+        s.key[2] = key[2];
+        return policy.visit(s, ray, frame);
+      });
     } else {
-      detail::walkOctoRay(f, start, e, visit);
+      bool entered = false;
+      detail::walkOctoRay(f, start, end, [&](int kx, int ky, int kz) {
+        const int ix = kx - ox, iy = ky - oy, iz = kz - oz;
+        if (static_cast<unsigned>(ix) >= static_cast<unsigned>(nx) ||
+            static_cast<unsigned>(iy) >= static_cast<unsigned>(ny) ||
+            static_cast<unsigned>(iz) >= static_cast<unsigned>(nz))
+          return !entered;
+        entered = true;
+        ++steps;
+        s.i = ix + static_cast<std::int64_t>(nx) * (iy + static_cast<std::int64_t>(ny) * iz);
+        s.st = static_cast<VoxelState>(state[s.i]);
+        s.key[0] = kx;
+        s.key[1] = ky;
+        s.key[2] = kz;
+        return policy.visit(s, ray, frame);
+      });
     }
     policy.endRay(ray, frame);
   }

@@ -15,6 +15,7 @@
 #include "core/covariance_intersection.h"
 #include "core/depth_uncertainty.h"
 #include "core/gain_options.h"
+#include "core/rank_one_ci.h"
 #include "core/voxel_grid.h"
 
 namespace vantage::detail {
@@ -22,8 +23,9 @@ namespace vantage::detail {
 // A walker hands each voxel of a ray to a policy as a "sample" S with:
 //   VoxelState state() const; float logOdds() const; Eigen::Vector3d center() const;
 //   bool firstVisit();  // true the first time it is asked for this voxel in this frame (marks it)
-//   const double* cov6() const; const Eigen::Vector3f* views() const; int numViews() const;
-//   (surface data of an occupied voxel: covariance upper triangle, stored views; null / 0 if none)
+//   const double* covarianceEigen() const; const Eigen::Vector3f* views() const; int numViews() const;
+//   (surface data of an occupied voxel: VoxelGrid::covarianceEigenArray's 12 values, stored
+//   views; null / 0 if none)
 // Everything is evaluated lazily, so that free space costs only the state read.
 
 struct PolicyParams {
@@ -32,6 +34,9 @@ struct PolicyParams {
   double unknown_occupancy = 0.5;
   double proximity_max_distance_m = 2.0;
   int num_rays = 1;
+  // The occupied-voxel gain through the rank-one CI of core/rank_one_ci.h (the dense engine);
+  // false: the general 3x3 closed form on formed matrices (the OctoMap reference). Same value.
+  bool rank_one_ci = true;
 };
 
 // The camera constants of the gain (options validated by the caller).
@@ -71,22 +76,46 @@ inline double unknownVoxelGain(double range_sq_m2, const PolicyParams& p) {
   return std::log(p.depth.sigma_max_sq / lat);
 }
 
-// MODEL 5: gain of fusing the best pair estimate of a new view c_k into an occupied voxel.
+// MODEL 5: gain of fusing the best pair estimate of a new view c_k into an occupied voxel: the
+// largest gain over its stored views c_i of the pair (c_i, c_k), or of the single view c_k when
+// none is stored. The gain of a pair is max(0, 1/2 ln(det M / det A)), M the CI fusion of A and
+// the pair's information; ln is increasing, so the best pair is the one with the largest det M.
 template <class S>
-inline double occupiedVoxelGain(const S& s, const Eigen::Vector3d& c_k, const PolicyParams& p) {
+inline double occupiedVoxelGainRankOne(const S& s, const Eigen::Vector3d& c_k, const PolicyParams& p) {
+  const double* e = s.covarianceEigen();
+  const double smax = p.depth.sigma_max_sq;
+  const double unknown[12] = {smax, smax, smax, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const CiInvariants inv = ciInvariantsOfEigen(e != nullptr ? e : unknown);
+  if (!inv.valid) return 0.0;
+  const Eigen::Vector3d x = s.center();
+  double best_det = 0.0;
+  auto consider = [&](const RankOneInformation& b) {
+    best_det = std::max(best_det, rankOneCiMaxDeterminant(inv, b.along, b.across, b.d));
+  };
+  const int num_views = s.numViews();
+  const Eigen::Vector3f* views = s.views();
+  if (num_views == 0) {
+    consider(singleViewInformationParts(x, c_k, p.depth));
+  } else {
+    for (int k = 0; k < num_views; ++k) consider(pairInformationParts(x, views[k].cast<double>(), c_k, p.depth));
+  }
+  if (!(best_det > inv.det_a)) return 0.0;
+  return 0.5 * std::log(best_det / inv.det_a);
+}
+
+// The same on formed 3x3 matrices with the general closed form (closedFormCiWeight).
+template <class S>
+inline double occupiedVoxelGainGeneral(const S& s, const Eigen::Vector3d& c_k, const PolicyParams& p) {
   Eigen::Matrix3d A;
-  const double* c = s.cov6();
-  if (c != nullptr) {
-    Eigen::Matrix3d cov;
-    cov << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
-    A = cov.inverse();
+  const double* e = s.covarianceEigen();
+  if (e != nullptr) {  // A = Q diag(1 / l) Q^T (VoxelGrid::information)
+    const Eigen::Map<const Eigen::Matrix3d> q(e + 3);
+    A = q * Eigen::Vector3d(1.0 / e[0], 1.0 / e[1], 1.0 / e[2]).asDiagonal() * q.transpose();
   } else {
     A = Eigen::Matrix3d::Identity() / p.depth.sigma_max_sq;
   }
   const double det_a = A.determinant();
   if (!(det_a > 0)) return 0.0;
-  // The gain of a pair is max(0, 1/2 ln(det M / det A)), M the CI fusion of A and the pair's
-  // information; ln is increasing, so the best pair is the one with the largest det M.
   const Eigen::Vector3d x = s.center();
   double best_det = 0.0;
   auto consider = [&](const Eigen::Matrix3d& B) {
@@ -103,6 +132,11 @@ inline double occupiedVoxelGain(const S& s, const Eigen::Vector3d& c_k, const Po
   }
   if (!(best_det > det_a)) return 0.0;
   return 0.5 * std::log(best_det / det_a);
+}
+
+template <class S>
+[[gnu::noinline]] double occupiedVoxelGain(const S& s, const Eigen::Vector3d& c_k, const PolicyParams& p) {
+  return p.rank_one_ci ? occupiedVoxelGainRankOne(s, c_k, p) : occupiedVoxelGainGeneral(s, c_k, p);
 }
 
 // ---- expected_uncertainty (the paper's, MODEL 5) ----

@@ -122,58 +122,97 @@ inline bool walkOctoRay(const DdaFrame& f, const Eigen::Vector3f& origin, const 
 // The walk of walkOctoRay restricted to a dense grid of n[0] x n[1] x n[2] voxels whose key 0 is
 // world key `offset`, with free-space skipping. `free_distance[i]` is 0 for a non-free voxel and
 // otherwise its Chebyshev distance D (voxels) to the nearest non-free one: free voxels are
-// passed over without calling `non_free`, and when D >= 4 every voxel the ray meets within
-// (D - 1) s of the current voxel's entry point is free, so the walk resumes at that distance (key
-// and t_max recomputed there). non_free(i, key) is called for each non-free voxel, i its linear
+// passed over without calling `non_free`, and from a voxel with D >= 2 the walk jumps over the
+// block of voxels within D - 1 of it (all free) in one step. non_free(i, key) is called for each non-free voxel, i its linear
 // index and key its world key, and returns false to stop the ray. The walk starts where the ray
-// enters the grid and stops where it leaves it. Without skips the voxel sequence is exactly
-// computeRayKeys'; after a skip it can differ only at exact ties between t_max values.
-// `steps` counts the voxels met inside the grid (a skip counts one).
+// enters the grid and stops where it leaves it. The voxel sequence is computeRayKeys' with the
+// free voxels of the jumps left out, except where a jump's face count and the step-by-step sums
+// of t_delta round differently at a tie between two axes. `steps` counts the voxels met inside
+// the grid (a jump counts one).
+//
+// A resumable state, so that several rays can be walked in turns (their dependency chains then
+// overlap): start(), then step() until it returns false.
+struct SkippingWalk {
+  DdaRay r;
+  std::int64_t i = 0;
+  std::int64_t stride[3] = {1, 1, 1}, index_step[3] = {0, 0, 0};
+  double faces_per_m[3] = {0, 0, 0};  // 1 / t_delta
+  int offset[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+  double t_enter = 0.0;
+
+  bool inside() const {
+    return (static_cast<unsigned>(r.key[0] - offset[0]) < static_cast<unsigned>(n[0])) &
+           (static_cast<unsigned>(r.key[1] - offset[1]) < static_cast<unsigned>(n[1])) &
+           (static_cast<unsigned>(r.key[2] - offset[2]) < static_cast<unsigned>(n[2]));
+  }
+  std::int64_t indexOf() const {
+    return (r.key[0] - offset[0]) + stride[1] * (r.key[1] - offset[1]) + stride[2] * (r.key[2] - offset[2]);
+  }
+  // Returns false when the ray never reaches a voxel of the grid.
+  bool start(const DdaFrame& f, const Eigen::Vector3f& from, const Eigen::Vector3f& end, const int grid_offset[3],
+             const int grid_n[3]) {
+    if (!r.init(f, from, end)) return false;
+    for (int a = 0; a < 3; ++a) {
+      offset[a] = grid_offset[a];
+      n[a] = grid_n[a];
+    }
+    stride[1] = n[0];
+    stride[2] = static_cast<std::int64_t>(n[0]) * n[1];
+    for (int a = 0; a < 3; ++a) {
+      index_step[a] = r.step[a] * stride[a];
+      faces_per_m[a] = std::fabs(static_cast<double>(r.dir[a])) * f.res_factor;
+    }
+    t_enter = 0.0;
+    while (!inside())  // not yet in the grid
+      if (r.next(&t_enter) < 0) return false;
+    i = indexOf();
+    return true;
+  }
+  // Handles the current voxel and moves on; false when the ray is over (stopped, left the grid,
+  // or reached its end).
+  template <class NonFree>
+  bool step(const std::uint8_t* free_distance, std::int64_t& steps, NonFree&& non_free) {
+    ++steps;
+    const int d = free_distance[i];
+    if (d == 0) {
+      if (!non_free(i, static_cast<const int*>(r.key))) return false;
+    } else if (d >= 2) {
+      // Every voxel within Chebyshev distance d - 1 of this one is free: jump to the voxel the ray
+      // enters when it leaves that block, crossing its (d - 1)-th face along some axis a* (the
+      // DDA's own tie rule picks a*). The faces of the other axes crossed strictly before are
+      // counted, so that the jump lands where the step-by-step walk would.
+      const double reach = d - 1;
+      const double e0 = r.t_max[0] + reach * r.t_delta[0], e1 = r.t_max[1] + reach * r.t_delta[1],
+                   e2 = r.t_max[2] + reach * r.t_delta[2];
+      const int a_star = (e0 < e1 ? e0 : e1) < e2 ? (e0 < e1 ? 0 : 1) : 2;
+      const double t_exit = a_star == 0 ? e0 : (a_star == 1 ? e1 : e2);
+      if (t_exit >= r.len) return false;  // the ray ends inside the free block
+      for (int a = 0; a < 3; ++a) {
+        if (r.step[a] == 0) continue;
+        const int c = a == a_star ? d
+                                  : std::max(0, static_cast<int>(std::ceil((t_exit - r.t_max[a]) * faces_per_m[a])));
+        r.key[a] += r.step[a] * c;
+        r.t_max[a] += c * r.t_delta[a];
+        i += c * index_step[a];
+      }
+      t_enter = t_exit;
+      if (r.atEnd() || std::min(std::min(r.t_max[0], r.t_max[1]), r.t_max[2]) > r.len || !inside()) return false;
+      return true;
+    }
+    const int dim = r.next(&t_enter);
+    if (dim < 0 || !inside()) return false;  // over, or left the grid
+    i += index_step[dim];
+    return true;
+  }
+};
+
 template <class NonFree>
 inline void walkGridSkipping(const DdaFrame& f, const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
                              const int offset[3], const int n[3], const std::uint8_t* free_distance,
                              std::int64_t& steps, NonFree&& non_free) {
-  DdaRay r;
-  if (!r.init(f, origin, end)) return;
-  const std::int64_t stride[3] = {1, n[0], static_cast<std::int64_t>(n[0]) * n[1]};
-  const std::int64_t index_step[3] = {r.step[0] * stride[0], r.step[1] * stride[1], r.step[2] * stride[2]};
-  auto inside = [&] {
-    return (static_cast<unsigned>(r.key[0] - offset[0]) < static_cast<unsigned>(n[0])) &
-           (static_cast<unsigned>(r.key[1] - offset[1]) < static_cast<unsigned>(n[1])) &
-           (static_cast<unsigned>(r.key[2] - offset[2]) < static_cast<unsigned>(n[2]));
-  };
-  auto indexOf = [&] {
-    return (r.key[0] - offset[0]) + stride[1] * (r.key[1] - offset[1]) + stride[2] * (r.key[2] - offset[2]);
-  };
-  double t_enter = 0.0;
-  while (!inside())  // not yet in the grid
-    if (r.next(&t_enter) < 0) return;
-  std::int64_t i = indexOf();
-  for (;;) {
-    ++steps;
-    const int d = free_distance[i];
-    if (d == 0) {
-      if (!non_free(i, r.key)) return;
-    } else if (d >= 4) {
-      const double t_new = t_enter + (d - 1) * f.res;
-      if (t_new >= r.len) return;
-      for (int a = 0; a < 3; ++a) {
-        const double q = static_cast<double>(origin[a]) + static_cast<double>(r.dir[a]) * t_new;
-        r.key[a] = static_cast<int>(std::floor(f.res_factor * q));
-        if (r.step[a] != 0) {
-          const double border = (r.key[a] + (r.step[a] > 0 ? 1.0 : 0.0)) * f.res;
-          r.t_max[a] = (border - static_cast<double>(origin[a])) / static_cast<double>(r.dir[a]);
-          if (r.t_max[a] < t_new) r.t_max[a] = t_new;
-        }
-      }
-      if (r.atEnd() || !inside()) return;
-      t_enter = t_new;
-      i = indexOf();
-      continue;
-    }
-    const int dim = r.next(&t_enter);
-    if (dim < 0 || !inside()) return;  // over, or left the grid
-    i += index_step[dim];
+  SkippingWalk w;
+  if (!w.start(f, origin, end, offset, n)) return;
+  while (w.step(free_distance, steps, non_free)) {
   }
 }
 

@@ -201,7 +201,7 @@ void MapUpdater::updateSurface(VoxelGrid& grid, std::int64_t i, const Eigen::Vec
   const int nv = grid.numViews(s);
   const double sig_img = camera_.sigma_img_px, smax = map_.sigma_max_sq_m2;
   infos_.clear();
-  infos_.push_back(grid.covariance(s).inverse());
+  infos_.push_back(grid.information(s));
   if (nv == 0) {
     infos_.push_back(singleViewInformation(x, c_k, sig_img, focal_px_, smax));
   } else {

@@ -27,8 +27,8 @@ ReferenceSideData makeReferenceSideData(const VoxelGrid& grid) {
                                  key))
       continue;
     ReferenceSideData::Surface& surf = side.surfaces[key];
-    const double* cov = &grid.covarianceArray()[6 * static_cast<std::size_t>(s)];
-    std::copy(cov, cov + 6, surf.covariance.begin());
+    const double* e = &grid.covarianceEigenArray()[12 * static_cast<std::size_t>(s)];
+    std::copy(e, e + 12, surf.covariance_eigen.begin());
     for (int k = 0; k < grid.numViews(s); ++k) surf.views.push_back(grid.view(s, k));
   }
   return side;
@@ -72,7 +72,7 @@ struct TreeSample {
     }
     return surface;
   }
-  const double* cov6() const { return surf() ? surf()->covariance.data() : nullptr; }
+  const double* covarianceEigen() const { return surf() ? surf()->covariance_eigen.data() : nullptr; }
   const Eigen::Vector3f* views() const { return surf() ? surf()->views.data() : nullptr; }
   int numViews() const { return surf() ? static_cast<int>(surf()->views.size()) : 0; }
 };
@@ -139,7 +139,8 @@ double ReferenceGain::frameGain(const octomap::OcTree& tree, const ReferenceSide
   if (std::abs(tree.getResolution() - map_.voxel_size_m) > 1e-12)
     throw InputError("reference gain: octree resolution " + formatValue(tree.getResolution()) +
                      " m differs from map.voxel_size_m " + formatValue(map_.voxel_size_m));
-  const detail::PolicyParams p = detail::policyParams(gain_, depth_);
+  detail::PolicyParams p = detail::policyParams(gain_, depth_);
+  p.rank_one_ci = false;  // the general closed form on formed matrices: a cross-check of the dense one
   double value = 0;
   detail::withPolicy(gain_.model, p, [&](auto policy) {
     value = treeFrameGain(tree, side, policy, rays_, camera_.max_range_m, view, &voxel_steps_);

@@ -21,7 +21,7 @@ namespace vantage {
 
 struct ReferenceSideData {
   struct Surface {
-    std::array<double, 6> covariance{};  // upper triangle xx, xy, xz, yy, yz, zz
+    std::array<double, 12> covariance_eigen{};  // VoxelGrid::covarianceEigenArray's 12 values
     std::vector<Eigen::Vector3f> views;
   };
   std::unordered_map<octomap::OcTreeKey, Surface, octomap::OcTreeKey::KeyHash> surfaces;

@@ -1,6 +1,9 @@
 #include "core/voxel_grid.h"
 
+#include <algorithm>
 #include <limits>
+
+#include <Eigen/Eigenvalues>
 
 #include "core/error.h"
 
@@ -50,6 +53,19 @@ Eigen::Matrix3d VoxelGrid::covariance(std::int32_t s) const {
   return m;
 }
 
+Eigen::Matrix3d VoxelGrid::information(std::int32_t s) const {
+  const double* e = &covariance_eigen_[12 * static_cast<std::size_t>(s)];
+  const Eigen::Map<const Eigen::Matrix3d> q(e + 3);
+  return q * Eigen::Vector3d(1.0 / e[0], 1.0 / e[1], 1.0 / e[2]).asDiagonal() * q.transpose();
+}
+
+void VoxelGrid::updateEigen(std::int32_t s) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(covariance(s));
+  double* e = &covariance_eigen_[12 * static_cast<std::size_t>(s)];
+  for (int k = 0; k < 3; ++k) e[k] = std::max(es.eigenvalues()[k], kMinVariance);
+  Eigen::Map<Eigen::Matrix3d>(e + 3) = es.eigenvectors();
+}
+
 void VoxelGrid::setLogOdds(std::int64_t i, float l) {
   log_odds_[i] = l;
   const auto st = static_cast<std::uint8_t>(l > threshold_log_odds_ ? VoxelState::Occupied : VoxelState::Free);
@@ -64,6 +80,7 @@ std::int32_t VoxelGrid::ensureSlot(std::int64_t i) {
   slot_voxel_.push_back(i);
   const double v = options_.sigma_max_sq_m2;
   covariance_.insert(covariance_.end(), {v, 0.0, 0.0, v, 0.0, v});
+  covariance_eigen_.insert(covariance_eigen_.end(), {v, v, v, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0});
   num_views_.push_back(0);
   views_.resize(views_.size() + max_views_, Eigen::Vector3f::Zero());
   surface_point_.push_back(center(i).cast<float>());
@@ -78,6 +95,7 @@ void VoxelGrid::setCovariance(std::int32_t s, const Eigen::Matrix3d& c) {
   d[3] = c(1, 1);
   d[4] = 0.5 * (c(1, 2) + c(2, 1));
   d[5] = c(2, 2);
+  updateEigen(s);
 }
 
 bool VoxelGrid::addView(std::int32_t s, const Eigen::Vector3f& c) {
@@ -120,6 +138,8 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
   num_views_ = std::move(num_views);
   views_ = std::move(views);
   surface_point_ = std::move(surface_points);
+  covariance_eigen_.assign(12 * slots, 0.0);
+  for (std::size_t s = 0; s < slots; ++s) updateEigen(static_cast<std::int32_t>(s));
   ++stamp_.revision;
 }
 

@@ -115,6 +115,10 @@ class VoxelGrid {
   const Eigen::Vector3f& view(std::int32_t s, int k) const { return views_[s * max_views_ + k]; }
   // Covariance of the surface point, upper triangle xx, xy, xz, yy, yz, zz (m^2, double).
   Eigen::Matrix3d covariance(std::int32_t s) const;
+  // Its information matrix (inverse), from the eigen-decomposition below. A voxel seen once has
+  // sigma_max^2 = 1e7 m^2 along the ray and ~1e-5 m^2 across it: inverting that by cofactors
+  // (Matrix3d::inverse) loses every digit of the small eigenvalues, the decomposition does not.
+  Eigen::Matrix3d information(std::int32_t s) const;
   const Eigen::Vector3f& surfacePoint(std::int32_t s) const { return surface_point_[s]; }
 
   // --- mutation (used by the map update; kept small and explicit) ---
@@ -130,6 +134,10 @@ class VoxelGrid {
   const std::vector<std::uint8_t>& stateArray() const { return state_; }
   const std::vector<std::int32_t>& slotArray() const { return surface_slot_; }
   const std::vector<double>& covarianceArray() const { return covariance_; }  // 6 per slot
+  // Derived from the covariance whenever it is set or restored (not saved): its eigenvalues (m^2,
+  // ascending, at least kMinVariance) and unit eigenvectors, 12 per slot: l0 l1 l2 q0 q1 q2.
+  const std::vector<double>& covarianceEigenArray() const { return covariance_eigen_; }
+  static constexpr double kMinVariance = 1e-12;
   const std::vector<Eigen::Vector3f>& viewArray() const { return views_; }    // K per slot
   const std::vector<std::uint8_t>& numViewsArray() const { return num_views_; }
   const std::vector<Eigen::Vector3f>& surfacePointArray() const { return surface_point_; }
@@ -160,12 +168,15 @@ class VoxelGrid {
   int ground_layer_;
   float threshold_log_odds_;
 
+  void updateEigen(std::int32_t s);
+
   std::vector<float> log_odds_;
   std::vector<std::uint8_t> state_;
   std::vector<std::int32_t> surface_slot_;
 
   std::vector<std::int64_t> slot_voxel_;
   std::vector<double> covariance_;
+  std::vector<double> covariance_eigen_;
   std::vector<std::uint8_t> num_views_;
   std::vector<Eigen::Vector3f> views_;
   std::vector<Eigen::Vector3f> surface_point_;

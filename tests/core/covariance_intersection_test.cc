@@ -1,5 +1,6 @@
 #include "core/covariance_intersection.h"
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/depth_uncertainty.h"
+#include "core/rank_one_ci.h"
 
 namespace vantage {
 namespace {
@@ -57,6 +59,93 @@ TEST(ClosedFormCiWeight, EqualsBruteForceOnRandomSpd) {
       }
     }
   }
+}
+
+// VoxelGrid::covarianceEigenArray's 12 values for a covariance.
+std::array<double, 12> eigenOf(const Eigen::Matrix3d& C) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  std::array<double, 12> e{};
+  for (int k = 0; k < 3; ++k) e[k] = es.eigenvalues()[k];
+  Eigen::Map<Eigen::Matrix3d>(e.data() + 3) = es.eigenvectors();
+  return e;
+}
+
+using Matrix3l = Eigen::Matrix<long double, 3, 3>;
+
+// An independent maximum of det(w A + (1 - w) B) in long double: a grid over w refined around
+// its best cell (f is smooth, so the grid's error is far below the tolerances used here).
+long double bruteForceMaxDet(const Matrix3l& A, const Matrix3l& B) {
+  auto det = [&](long double w) { return (w * A + (1 - w) * B).determinant(); };
+  long double best_w = 0, best = det(0);
+  for (int k = 1; k <= 4000; ++k)
+    if (det(k / 4000.0L) > best) best = det(k / 4000.0L), best_w = k / 4000.0L;
+  const long double lo = std::max(0.0L, best_w - 2.5e-4L), hi = std::min(1.0L, best_w + 2.5e-4L);
+  for (int k = 0; k <= 4000; ++k) best = std::max(best, det(lo + (hi - lo) * k / 4000.0L));
+  return best;
+}
+
+Matrix3l rankOneMatrix(const RankOneInformation& b) {
+  const Eigen::Matrix<long double, 3, 1> d = b.d.cast<long double>();
+  const Matrix3l ddt = d * d.transpose();
+  return static_cast<long double>(b.along) * ddt + static_cast<long double>(b.across) * (Matrix3l::Identity() - ddt);
+}
+
+// The rank-one form against two independent computations: the general closed form on the formed
+// matrices, and a long-double brute force.
+TEST(RankOneCi, EqualsTheGeneralClosedFormAndBruteForce) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> logscale(-3.0, 3.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Matrix3d C = randomSpd(3, rng);
+    RankOneInformation b;
+    b.d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    b.along = std::pow(10.0, logscale(rng));
+    b.across = std::pow(10.0, logscale(rng));
+    const auto e = eigenOf(C);
+    const CiInvariants inv = ciInvariantsOfEigen(e.data());
+    ASSERT_TRUE(inv.valid);
+    const double fast = rankOneCiMaxDeterminant(inv, b.along, b.across, b.d);
+    const auto truth = static_cast<double>(bruteForceMaxDet(C.cast<long double>().inverse(), rankOneMatrix(b)));
+    EXPECT_NEAR(fast, truth, 1e-8 * truth) << "trial " << trial;
+    double general = 0;
+    closedFormCiWeight(C.inverse(), b.matrix(), &general);
+    EXPECT_NEAR(general, truth, 1e-6 * truth) << "trial " << trial;
+  }
+}
+
+// A voxel seen once: sigma_max^2 = 1e7 m^2 along the first ray, sigma_lat^2 = 2.1e-5 m^2 across
+// it (condition number 5e11), fused with a second view. The exact information is built from the
+// parts in long double. Rounding the covariance to double moves each small eigenvalue by up to
+// about 1.5 ulp(1e7) = 3e-9 m^2, 1.3e-4 of 2.1e-5, so det A is known to 3e-4 at best: the
+// rank-one form, from the double covariance's eigen-decomposition, keeps that. (The cofactor
+// inverse of the same covariance, Matrix3d::inverse, is not even positive definite.)
+TEST(RankOneCi, VoxelSeenOnceKeepsItsDigits) {
+  const double smax = 1e7, lat = 2.1e-5;
+  const Eigen::Vector3d d1 = Eigen::Vector3d(2, -1, 2) / 3.0;
+  const Eigen::Matrix3d P1 = d1 * d1.transpose();
+  const Eigen::Matrix3d C = smax * P1 + lat * (Eigen::Matrix3d::Identity() - P1);
+  const Eigen::Matrix<long double, 3, 1> d1l = d1.cast<long double>();
+  const Matrix3l A_exact = d1l * d1l.transpose() / static_cast<long double>(smax) +
+                           (Matrix3l::Identity() - d1l * d1l.transpose()) / static_cast<long double>(lat);
+  const CiInvariants inv = ciInvariantsOfEigen(eigenOf(C).data());
+  const auto det_exact = static_cast<double>(A_exact.determinant());
+  EXPECT_NEAR(inv.det_a, det_exact, 3e-4 * det_exact);
+  RankOneInformation b;  // the second view's pair: depth variance 1e-3 m^2
+  b.d = Eigen::Vector3d(0.6, 0.8, 0.0);
+  b.along = 1e3;
+  b.across = 1.0 / lat;
+  const auto truth = static_cast<double>(bruteForceMaxDet(A_exact, rankOneMatrix(b)));
+  EXPECT_NEAR(rankOneCiMaxDeterminant(inv, b.along, b.across, b.d), truth, 3e-4 * truth);
+}
+
+TEST(RankOneCi, EqualShapesAndInvalidInput) {
+  // B = A (C = 0.01 I, along = across = 100): det is 1e6 for every w.
+  const auto e = eigenOf(Eigen::Matrix3d::Identity() * 0.01);
+  EXPECT_NEAR(rankOneCiMaxDeterminant(ciInvariantsOfEigen(e.data()), 100.0, 100.0, Eigen::Vector3d::UnitX()), 1e6,
+              1e-6);
+  const double singular[12] = {0, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  EXPECT_FALSE(ciInvariantsOfEigen(singular).valid);
 }
 
 TEST(ClosedFormCiWeight, OneDimensionKeepsTheSmallerVariance) {

@@ -98,6 +98,33 @@ TEST(GainModel, OccupiedVoxelGainIsBestPairFusion) {
   EXPECT_NEAR(expected, 0.5 * std::log(1e21 / (var * lat * lat)), 1e-6 * expected);
 }
 
+// A voxel seen once from an oblique view c_i: covariance sigma_max^2 along that ray and sigma_lat^2
+// across (condition number ~1e12). The new view's pair (c_i, c_k) has the same ray and lateral
+// variance with a far smaller depth variance, so its information dominates and the gain is
+// 1/2 ln(det B / det A) = 1/2 ln(sigma_max^2 / sigma_ik^2) by hand. Both engines' CI need the
+// first sight's information to the last digit that the double covariance holds for that: det A
+// to about 3e-4, so the gain to 2e-4 nats (docs/model.md, decision 15; with the cofactor inverse
+// of the covariance this gain came out as 27.2 nats instead of 14.5).
+TEST(GainModel, VoxelSeenOnceByHand) {
+  HandMap h;
+  h.grid.setLogOdds(h.row(0), logit(0.3));  // free
+  h.grid.setLogOdds(h.row(1), logit(0.7));  // occupied
+  const std::int32_t s = h.grid.ensureSlot(h.row(1));
+  const Eigen::Vector3d x = h.grid.center(h.row(1));
+  const Eigen::Vector3d ci = x + Eigen::Vector3d(1.3, 2.35, 3.65);
+  const double f = h.camera.modelFocalPx(), smax = h.map.sigma_max_sq_m2;
+  h.grid.setCovariance(s, singleViewCovariance(x, ci, h.camera.sigma_img_px, f, smax));
+  h.grid.addView(s, ci.cast<float>());
+  const double var = depthVariance(x, ci, h.pose.position_m, h.camera.sigma_img_px, f, smax);
+  ASSERT_LT(var, 1e-2);
+  const double expected = 0.5 * std::log(smax / var);
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), expected, 2e-4);
+  const auto tree = toOcTree(h.grid);
+  const ReferenceSideData side = makeReferenceSideData(h.grid);
+  h.gain.model = "expected_uncertainty";
+  EXPECT_NEAR(ReferenceGain(h.gain, h.camera, h.map).frameGain(*tree, side, h.pose), expected, 2e-4);
+}
+
 TEST(GainModel, BaselinesOnHandMaps) {
   HandMap h;
   h.grid.setLogOdds(h.row(1), logit(0.97));  // occupied behind one unknown voxel
@@ -166,7 +193,10 @@ TEST(GainModel, DenseEqualsOctoMapReferenceForEveryModel) {
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const double a = dense->frameGain(grid, poses[k], scratch);
       const double b = reference.frameGain(*tree, side, poses[k]);
-      EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << n << " pose " << k;
+      // The paper's gain: the dense engine's rank-one CI on eigenvalues against the reference's
+      // general closed form on formed matrices (cofactor determinants): the same to about 1e-8.
+      const double tol = n == "expected_uncertainty" ? 1e-7 : 1e-9;
+      EXPECT_NEAR(a, b, tol * std::max(1.0, std::abs(b))) << n << " pose " << k;
       if (n == "expected_uncertainty") {
         EXPECT_GT(a, 0.0);
       }

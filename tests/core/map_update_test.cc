@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include "core/depth_uncertainty.h"
 #include "core/error.h"
 #include "core/metrics.h"
 #include "core/synthetic.h"
@@ -161,6 +162,40 @@ TEST(MapUpdater, ViewStorageRuleAndFusionShrinksDepthVariance) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(g.covariance(s));
   EXPECT_LT(es.eigenvalues().maxCoeff(), 1.0);  // from 1e7 m^2 to below 1 m^2
   EXPECT_LT(voxelUncertainty(g, g.index(4, 4, 0)), 1.0);
+  // By hand: the pair (c1, c2) has the first view's ray d and lateral variance, and a depth
+  // variance far below sigma_max^2, so its information dominates the first sight's (B >= A) and
+  // CI keeps it whole (w = 0): the covariance is exactly the pair's. This needs the first sight's
+  // information to the last digit (its covariance has condition number ~1e12: docs/model.md 15).
+  const CameraOptions cam;
+  const Eigen::Matrix3d pair = pairCovariance(g.center(g.index(4, 4, 0)), {0.25, 0.25, 5.25}, {1.25, 0.25, 5.25},
+                                              cam.sigma_img_px, cam.modelFocalPx(), m.sigma_max_sq_m2);
+  EXPECT_LT((g.covariance(s) - pair).norm(), 1e-9 * pair.norm());
+}
+
+// The same by hand for an oblique first view, whose single-sight covariance (sigma_max^2 along a
+// ray that is on no axis, ~1e-5 m^2 across) is the ill-conditioned case: a cofactor inverse of it
+// is garbage, and the fused covariance would not be the pair's.
+TEST(MapUpdater, ObliqueSecondViewGivesThePairCovariance) {
+  MapOptions m;
+  const CameraOptions cam;
+  VoxelGrid g(smallBox(), m);
+  MapUpdater u(m, cam);
+  const std::int64_t i = g.index(4, 4, 0);
+  const Eigen::Vector3d x = g.center(i);  // (0.25, 0.25, 0.25)
+  const Eigen::Vector3d c1 = x + Eigen::Vector3d(1.3, 0.7, 4.1), c2 = x + Eigen::Vector3d(-0.9, 1.1, 4.3);
+  for (const Eigen::Vector3d& c : {c1, c2}) {
+    PointCloudFrame cloud;
+    cloud.origin_m = c;
+    cloud.points_m = {x.cast<float>()};
+    u.integrate(g, cloud);
+  }
+  const std::int32_t s = g.slot(i);
+  ASSERT_GE(s, 0);
+  ASSERT_EQ(g.numViews(s), 2);
+  const Eigen::Vector3d c1_stored = g.view(s, 0).cast<double>(), c2_stored = g.view(s, 1).cast<double>();
+  const Eigen::Matrix3d pair =
+      pairCovariance(x, c1_stored, c2_stored, cam.sigma_img_px, cam.modelFocalPx(), m.sigma_max_sq_m2);
+  EXPECT_LT((g.covariance(s) - pair).norm(), 1e-6 * pair.norm());
 }
 
 TEST(MapUpdater, RejectsBadFrames) {
