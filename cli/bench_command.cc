@@ -148,13 +148,18 @@ Command addBenchCommand(CLI::App& app) {
               c.camera.frame_rate_hz = 4;
               const std::string dir = "/tmp/vantage-bench-" + std::to_string(::getpid());
               const SimulationOutcome o = runSimulation(c, s, dir, 0, false);
-              std::vector<double> d;
-              for (const auto& v : o.result.views) d.push_back(v.decision_wall_s * 1e3);
+              std::vector<double> d, frames;
+              for (const auto& v : o.result.views) {
+                d.push_back(v.decision_wall_s * 1e3);
+                frames.push_back(v.predicted_frames);
+              }
               std::sort(d.begin(), d.end());
+              std::sort(frames.begin(), frames.end());
               if (!d.empty()) {
                 out["decision_ms_median"] = d[d.size() / 2];
                 out["decision_ms_p90"] = d[std::min(d.size() - 1, static_cast<std::size_t>(0.9 * (d.size() - 1) + 0.5))];
                 out["decisions"] = d.size();
+                out["decision_frames_median"] = frames[frames.size() / 2];  // predicted frames scored
               }
               std::error_code ec;
               std::filesystem::remove_all(dir, ec);

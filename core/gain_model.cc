@@ -86,9 +86,9 @@ struct DenseSample {
     return Eigen::Vector3d((key[0] + 0.5) * res, (key[1] + 0.5) * res, (key[2] + 0.5) * res) + *shift;
   }
   std::int32_t slotOf() const { return st == VoxelState::Occupied ? g->slot(i) : -1; }
-  const double* covarianceEigen() const {
+  const double* information() const {
     const std::int32_t s = slotOf();
-    return s < 0 ? nullptr : g->covarianceEigenArray().data() + 12 * static_cast<std::size_t>(s);
+    return s < 0 ? nullptr : g->surfaceInformationArray().data() + kInformationEigenSize * static_cast<std::size_t>(s);
   }
   const Eigen::Vector3f* views() const {
     const std::int32_t s = slotOf();
@@ -106,13 +106,14 @@ struct DenseSample {
 bool clipToBox(const Eigen::Vector3f& o, const Eigen::Vector3f& dir, float range, const Eigen::Vector3d& lo,
                const Eigen::Vector3d& hi, double res, Eigen::Vector3f* start) {
   double t0 = 0.0, t1 = range;
-  for (int a = 0; a < 3 && t0 <= t1; ++a) {
+  for (int a = 0; a < 3; ++a) {
     const double oa = o[a], da = dir[a];
     if (std::abs(da) < 1e-12) {
-      if (oa < lo[a] || oa > hi[a]) t0 = t1 + 1.0;
+      if (oa < lo[a] || oa > hi[a]) return false;
       continue;
     }
-    const double ta = (lo[a] - oa) / da, tb = (hi[a] - oa) / da;
+    const double inv = 1.0 / da;
+    const double ta = (lo[a] - oa) * inv, tb = (hi[a] - oa) * inv;
     t0 = std::max(t0, std::min(ta, tb));
     t1 = std::min(t1, std::max(ta, tb));
   }
@@ -148,10 +149,12 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   // box (space outside the box adds nothing), which saves the steps of views outside the box.
   const Eigen::Vector3d lo = f.key_offset.cast<double>() * f.res;
   const Eigen::Vector3d hi = lo + Eigen::Vector3d(nx, ny, nz) * f.res;
+  // From a view inside the box every ray starts at the view.
+  const bool inside = (o.cast<double>().array() >= lo.array()).all() && (o.cast<double>().array() <= hi.array()).all();
   for (const auto& d : rays) {
     const Eigen::Vector3f dir = (R * d).cast<float>();
-    Eigen::Vector3f start;
-    if (!clipToBox(o, dir, range, lo, hi, f.res, &start)) continue;  // the ray never meets the box
+    Eigen::Vector3f start = o;
+    if (!inside && !clipToBox(o, dir, range, lo, hi, f.res, &start)) continue;  // the ray misses the box
     typename Policy::Ray ray;
     policy.beginRay(ray);
     const Eigen::Vector3f end = o + dir * range;

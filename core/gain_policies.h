@@ -23,8 +23,8 @@ namespace vantage::detail {
 // A walker hands each voxel of a ray to a policy as a "sample" S with:
 //   VoxelState state() const; float logOdds() const; Eigen::Vector3d center() const;
 //   bool firstVisit();  // true the first time it is asked for this voxel in this frame (marks it)
-//   const double* covarianceEigen() const; const Eigen::Vector3f* views() const; int numViews() const;
-//   (surface data of an occupied voxel: VoxelGrid::covarianceEigenArray's 12 values, stored
+//   const double* information() const; const Eigen::Vector3f* views() const; int numViews() const;
+//   (surface data of an occupied voxel: VoxelGrid::surfaceInformationArray's values, stored
 //   views; null / 0 if none)
 // Everything is evaluated lazily, so that free space costs only the state read.
 
@@ -82,15 +82,18 @@ inline double unknownVoxelGain(double range_sq_m2, const PolicyParams& p) {
 // the pair's information; ln is increasing, so the best pair is the one with the largest det M.
 template <class S>
 inline double occupiedVoxelGainRankOne(const S& s, const Eigen::Vector3d& c_k, const PolicyParams& p) {
-  const double* e = s.covarianceEigen();
-  const double smax = p.depth.sigma_max_sq;
-  const double unknown[12] = {smax, smax, smax, 1, 0, 0, 0, 1, 0, 0, 0, 1};
-  const CiInvariants inv = ciInvariantsOfEigen(e != nullptr ? e : unknown);
-  if (!inv.valid) return 0.0;
+  const double* info = s.information();
+  double unknown[kInformationEigenSize];
+  if (info == nullptr) {
+    informationEigenIsotropic(p.depth.sigma_max_sq, unknown);
+    info = unknown;
+  }
+  if (!informationValid(info)) return 0.0;
+  const double det_a = info[6];
   const Eigen::Vector3d x = s.center();
   double best_det = 0.0;
   auto consider = [&](const RankOneInformation& b) {
-    best_det = std::max(best_det, rankOneCiMaxDeterminant(inv, b.along, b.across, b.d));
+    best_det = std::max(best_det, rankOneCiMaxDeterminant(info, b.along, b.across, b.d));
   };
   const int num_views = s.numViews();
   const Eigen::Vector3f* views = s.views();
@@ -99,21 +102,16 @@ inline double occupiedVoxelGainRankOne(const S& s, const Eigen::Vector3d& c_k, c
   } else {
     for (int k = 0; k < num_views; ++k) consider(pairInformationParts(x, views[k].cast<double>(), c_k, p.depth));
   }
-  if (!(best_det > inv.det_a)) return 0.0;
-  return 0.5 * std::log(best_det / inv.det_a);
+  if (!(best_det > det_a)) return 0.0;
+  return 0.5 * std::log(best_det / det_a);
 }
 
 // The same on formed 3x3 matrices with the general closed form (closedFormCiWeight).
 template <class S>
 inline double occupiedVoxelGainGeneral(const S& s, const Eigen::Vector3d& c_k, const PolicyParams& p) {
-  Eigen::Matrix3d A;
-  const double* e = s.covarianceEigen();
-  if (e != nullptr) {  // A = Q diag(1 / l) Q^T (VoxelGrid::information)
-    const Eigen::Map<const Eigen::Matrix3d> q(e + 3);
-    A = q * Eigen::Vector3d(1.0 / e[0], 1.0 / e[1], 1.0 / e[2]).asDiagonal() * q.transpose();
-  } else {
-    A = Eigen::Matrix3d::Identity() / p.depth.sigma_max_sq;
-  }
+  const double* info = s.information();
+  const Eigen::Matrix3d A =
+      info != nullptr ? informationMatrix(info) : Eigen::Matrix3d(Eigen::Matrix3d::Identity() / p.depth.sigma_max_sq);
   const double det_a = A.determinant();
   if (!(det_a > 0)) return 0.0;
   const Eigen::Vector3d x = s.center();

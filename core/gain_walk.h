@@ -187,10 +187,12 @@ struct SkippingWalk {
       const int a_star = (e0 < e1 ? e0 : e1) < e2 ? (e0 < e1 ? 0 : 1) : 2;
       const double t_exit = a_star == 0 ? e0 : (a_star == 1 ? e1 : e2);
       if (t_exit >= r.len) return false;  // the ray ends inside the free block
-      for (int a = 0; a < 3; ++a) {
-        if (r.step[a] == 0) continue;
-        const int c = a == a_star ? d
-                                  : std::max(0, static_cast<int>(std::ceil((t_exit - r.t_max[a]) * faces_per_m[a])));
+      for (int a = 0; a < 3; ++a) {  // an axis that does not move has t_delta = DBL_MAX, no faces
+        const double x = (t_exit - r.t_max[a]) * faces_per_m[a];
+        int c = static_cast<int>(x);
+        c += static_cast<int>(c < x);  // ceil(x) for x > -1 ...
+        c = std::max(c, 0);            // ... and no face behind
+        c = a == a_star ? d : c;
         r.key[a] += r.step[a] * c;
         r.t_max[a] += c * r.t_delta[a];
         i += c * index_step[a];

@@ -2,7 +2,7 @@
 // The two-input CI determinant of the gain (MODEL.md sections 4-5) when the second input has the
 // shape of every pair or single-view information matrix, B = a I + b d d^T with a = across > 0,
 // a + b = along > 0 and |d| = 1 (RankOneInformation): the maximum of det(w A + (1 - w) B) over
-// w in [0, 1] that closedFormCiWeight finds, in O(1) from the eigen-decomposition of A^-1, without
+// w in [0, 1] that closedFormCiWeight finds, in O(1) from the eigen-decomposition of A, without
 // forming B, an adjugate or a determinant per w.
 //
 // With v = 1 - w and C = A^-1, the matrix determinant lemma and adj(w A + c I) =
@@ -20,78 +20,68 @@
 
 namespace vantage {
 
-// A = C^-1 by the eigen-decomposition of C (VoxelGrid::covarianceEigenArray: l0 l1 l2, then the
-// unit eigenvectors q0 q1 q2), which keeps every term below a sum of non-negative parts.
-struct CiInvariants {
-  double lambda[3] = {1, 1, 1};      // eigenvalues of C, m^2
-  double inv_lambda[3] = {1, 1, 1};  // of A
-  double q[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  double det_a = 1;
-  bool valid = false;
-};
-
-inline CiInvariants ciInvariantsOfEigen(const double* e) {
-  CiInvariants inv;
-  for (int k = 0; k < 3; ++k) {
-    inv.lambda[k] = e[k];
-    inv.inv_lambda[k] = 1.0 / e[k];
-  }
-  for (int k = 0; k < 9; ++k) inv.q[k] = e[3 + k];
-  inv.det_a = inv.inv_lambda[0] * inv.inv_lambda[1] * inv.inv_lambda[2];
-  inv.valid = e[0] > 0 && e[1] > 0 && e[2] > 0 && std::isfinite(inv.det_a) && inv.det_a > 0;
-  return inv;
-}
+// The invariants of A = C^-1 that the rank-one CI reads, from the eigen-decomposition of C
+// (VoxelGrid::surfaceInformationArray keeps them per surface voxel), kInformationEigenSize values:
+//   [0, 3)  m_j = 1 / l_j, the eigenvalues of A (l_j those of C, floored at kMinVarianceM2),
+//   [3, 6)  m_k m_l, the eigenvalues of adj A (= l_j det A),
+//   [6]     det A,
+//   [7, 16) the unit eigenvectors, column after column.
+// Every term below is then a sum of non-negative parts (no cancellation).
+constexpr int kInformationEigenSize = 16;
+constexpr double kMinVarianceM2 = 1e-12;
+void informationEigen(const Eigen::Matrix3d& covariance, double* out);
+// The same for C = v I (an occupied voxel without surface data: v = sigma_max^2).
+void informationEigenIsotropic(double variance_m2, double* out);
+// A = Q diag(m) Q^T.
+Eigen::Matrix3d informationMatrix(const double* info);
+inline bool informationValid(const double* info) { return info[6] > 0 && std::isfinite(info[6]); }
 
 // max over w in [0, 1] of det(w A + (1 - w) B), B = along d d^T + across (I - d d^T), A given by
 // its invariants. a + b is passed as `along` itself: forming it from b would cancel.
-inline double rankOneCiMaxDeterminant(const CiInvariants& inv, double along, double across,
-                                      const Eigen::Vector3d& d) {
+inline double rankOneCiMaxDeterminant(const double* info, double along, double across, const Eigen::Vector3d& d) {
   const double a = across, ab = along;
-  // d in the eigenbasis: s_j = (q_j . d)^2; 1 - s_j is summed from the other two (no cancellation).
+  // d in the eigenbasis: s_j = (q_j . d)^2; 1 - s_j is summed from the other two.
+  const double* q = info + 7;
   double s[3];
   for (int j = 0; j < 3; ++j) {
-    const double e = inv.q[3 * j] * d.x() + inv.q[3 * j + 1] * d.y() + inv.q[3 * j + 2] * d.z();
+    const double e = q[3 * j] * d.x() + q[3 * j + 1] * d.y() + q[3 * j + 2] * d.z();
     s[j] = e * e;
   }
   const double o[3] = {s[1] + s[2], s[0] + s[2], s[0] + s[1]};
-  const double* l = inv.lambda;
-  const double* m = inv.inv_lambda;
-  const double r = l[0] * s[0] + l[1] * s[1] + l[2] * s[2];             // d^T C d
-  const double r_rest = l[0] * o[0] + l[1] * o[1] + l[2] * o[2];        // tr C - d^T C d
-  const double p = m[0] * s[0] + m[1] * s[1] + m[2] * s[2];             // d^T A d
-  const double p_rest = m[0] * o[0] + m[1] * o[1] + m[2] * o[2];        // tr A - d^T A d
-  const double k3 = inv.det_a;
-  const double k2 = inv.det_a * (a * r_rest + ab * r);
-  const double k1 = a * (ab * p_rest + a * p);
+  const double* m = info;       // eigenvalues of A
+  const double* mu = info + 3;  // eigenvalues of adj A
+  const double k3 = info[6];
+  // det A (a (tr C - d^T C d) + (a + b) d^T C d) with det A * C = adj A:
+  const double k2 = a * (mu[0] * o[0] + mu[1] * o[1] + mu[2] * o[2]) + ab * (mu[0] * s[0] + mu[1] * s[1] + mu[2] * s[2]);
+  // a ((a + b)(tr A - d^T A d) + a d^T A d):
+  const double k1 = a * (ab * (m[0] * o[0] + m[1] * o[1] + m[2] * o[2]) + a * (m[0] * s[0] + m[1] * s[1] + m[2] * s[2]));
   const double k0 = a * a * ab;
-  auto f = [&](double w) {
-    const double v = 1.0 - w;
-    return ((k3 * w + k2 * v) * w + k1 * v * v) * w + k0 * v * v * v;
-  };
-  double best = std::max(k3, k0);  // w = 1, w = 0
-  // f'(w) / 3 = e0 v^2 + 2 e1 w v + e2 w^2 with e the differences of the Bernstein coefficients
-  // (k0, k1 / 3, k2 / 3, k3): a quadratic q2 w^2 + q1 w + q0.
-  const double e0 = k1 / 3.0 - k0, e1 = (k2 - k1) / 3.0, e2 = k3 - k2 / 3.0;
-  const double q2 = e0 - 2.0 * e1 + e2, q1 = 2.0 * (e1 - e0), q0 = e0;
-  auto consider = [&](double w) {
-    if (w > 0.0 && w < 1.0) best = std::max(best, f(w));
-  };
-  const double scale = std::max({std::abs(q2), std::abs(q1), std::abs(q0)});
-  if (scale > 0) {
-    if (std::abs(q2) <= 1e-14 * scale) {
-      if (q1 != 0) consider(-q0 / q1);
-    } else {
-      const double disc = q1 * q1 - 4.0 * q2 * q0;
-      if (disc >= 0) {
-        const double q = -0.5 * (q1 + std::copysign(std::sqrt(disc), q1));  // stable roots
-        if (q != 0) {
-          consider(q / q2);
-          consider(q0 / q);
-        }
-      }
-    }
+  // log f is concave on [0, 1] (f = det B prod_j (1 + w l_j), l the eigenvalues of A - B relative
+  // to B), so f' changes sign at most once there, from + to -: f'(0) <= 0 puts the maximum at
+  // w = 0, f'(1) >= 0 at w = 1, otherwise at the one root of f' in (0, 1).
+  // f'(w) / 3 = e0 v^2 + 2 e1 w v + e2 w^2, e the differences of the Bernstein coefficients
+  // (k0, k1 / 3, k2 / 3, k3).
+  constexpr double kThird = 1.0 / 3.0;
+  const double e0 = k1 * kThird - k0;
+  if (!(e0 > 0)) return std::max(k0, k3);
+  const double e2 = k3 - k2 * kThird;
+  if (!(e2 < 0)) return std::max(k0, k3);
+  const double e1 = (k2 - k1) * kThird;
+  const double q2 = e0 - 2.0 * e1 + e2, q1 = 2.0 * (e1 - e0), q0 = e0;  // q2 w^2 + q1 w + q0
+  double w;
+  if (std::abs(q2) <= 1e-14 * std::max(std::abs(q1), q0)) {
+    w = -q0 / q1;
+  } else {
+    // q0 > 0 > q2 + q1 + q0: a real root in (0, 1); the stable pair of roots, and the one inside.
+    const double disc = std::max(0.0, q1 * q1 - 4.0 * q2 * q0);
+    const double q = -0.5 * (q1 + std::copysign(std::sqrt(disc), q1));
+    const double w1 = q / q2, w2 = q0 / q;
+    w = (w1 > 0.0 && w1 < 1.0) ? w1 : w2;
   }
-  return best;
+  w = std::min(1.0, std::max(0.0, w));
+  const double v = 1.0 - w;
+  const double best = ((k3 * w + k2 * v) * w + k1 * v * v) * w + k0 * v * v * v;
+  return std::max(best, std::max(k0, k3));
 }
 
 }  // namespace vantage

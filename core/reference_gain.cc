@@ -27,8 +27,8 @@ ReferenceSideData makeReferenceSideData(const VoxelGrid& grid) {
                                  key))
       continue;
     ReferenceSideData::Surface& surf = side.surfaces[key];
-    const double* e = &grid.covarianceEigenArray()[12 * static_cast<std::size_t>(s)];
-    std::copy(e, e + 12, surf.covariance_eigen.begin());
+    const double* info = &grid.surfaceInformationArray()[kInformationEigenSize * static_cast<std::size_t>(s)];
+    std::copy(info, info + kInformationEigenSize, surf.information.begin());
     for (int k = 0; k < grid.numViews(s); ++k) surf.views.push_back(grid.view(s, k));
   }
   return side;
@@ -72,7 +72,7 @@ struct TreeSample {
     }
     return surface;
   }
-  const double* covarianceEigen() const { return surf() ? surf()->covariance_eigen.data() : nullptr; }
+  const double* information() const { return surf() ? surf()->information.data() : nullptr; }
   const Eigen::Vector3f* views() const { return surf() ? surf()->views.data() : nullptr; }
   int numViews() const { return surf() ? static_cast<int>(surf()->views.size()) : 0; }
 };

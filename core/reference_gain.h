@@ -15,13 +15,14 @@
 #include "core/camera.h"
 #include "core/depth_uncertainty.h"
 #include "core/gain_options.h"
+#include "core/rank_one_ci.h"
 #include "core/voxel_grid.h"
 
 namespace vantage {
 
 struct ReferenceSideData {
   struct Surface {
-    std::array<double, 12> covariance_eigen{};  // VoxelGrid::covarianceEigenArray's 12 values
+    std::array<double, kInformationEigenSize> information{};  // VoxelGrid::surfaceInformationArray's
     std::vector<Eigen::Vector3f> views;
   };
   std::unordered_map<octomap::OcTreeKey, Surface, octomap::OcTreeKey::KeyHash> surfaces;

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
 
 #include "core/error.h"
+#include "core/rank_one_ci.h"
 
 namespace vantage {
 
@@ -54,16 +54,11 @@ Eigen::Matrix3d VoxelGrid::covariance(std::int32_t s) const {
 }
 
 Eigen::Matrix3d VoxelGrid::information(std::int32_t s) const {
-  const double* e = &covariance_eigen_[12 * static_cast<std::size_t>(s)];
-  const Eigen::Map<const Eigen::Matrix3d> q(e + 3);
-  return q * Eigen::Vector3d(1.0 / e[0], 1.0 / e[1], 1.0 / e[2]).asDiagonal() * q.transpose();
+  return informationMatrix(&surface_information_[kInformationEigenSize * static_cast<std::size_t>(s)]);
 }
 
-void VoxelGrid::updateEigen(std::int32_t s) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(covariance(s));
-  double* e = &covariance_eigen_[12 * static_cast<std::size_t>(s)];
-  for (int k = 0; k < 3; ++k) e[k] = std::max(es.eigenvalues()[k], kMinVariance);
-  Eigen::Map<Eigen::Matrix3d>(e + 3) = es.eigenvectors();
+void VoxelGrid::updateInformation(std::int32_t s) {
+  informationEigen(covariance(s), &surface_information_[kInformationEigenSize * static_cast<std::size_t>(s)]);
 }
 
 void VoxelGrid::setLogOdds(std::int64_t i, float l) {
@@ -80,7 +75,8 @@ std::int32_t VoxelGrid::ensureSlot(std::int64_t i) {
   slot_voxel_.push_back(i);
   const double v = options_.sigma_max_sq_m2;
   covariance_.insert(covariance_.end(), {v, 0.0, 0.0, v, 0.0, v});
-  covariance_eigen_.insert(covariance_eigen_.end(), {v, v, v, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0});
+  surface_information_.resize(surface_information_.size() + kInformationEigenSize);
+  informationEigenIsotropic(v, &surface_information_[kInformationEigenSize * static_cast<std::size_t>(s)]);
   num_views_.push_back(0);
   views_.resize(views_.size() + max_views_, Eigen::Vector3f::Zero());
   surface_point_.push_back(center(i).cast<float>());
@@ -95,7 +91,7 @@ void VoxelGrid::setCovariance(std::int32_t s, const Eigen::Matrix3d& c) {
   d[3] = c(1, 1);
   d[4] = 0.5 * (c(1, 2) + c(2, 1));
   d[5] = c(2, 2);
-  updateEigen(s);
+  updateInformation(s);
 }
 
 bool VoxelGrid::addView(std::int32_t s, const Eigen::Vector3f& c) {
@@ -138,8 +134,8 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
   num_views_ = std::move(num_views);
   views_ = std::move(views);
   surface_point_ = std::move(surface_points);
-  covariance_eigen_.assign(12 * slots, 0.0);
-  for (std::size_t s = 0; s < slots; ++s) updateEigen(static_cast<std::int32_t>(s));
+  surface_information_.assign(kInformationEigenSize * slots, 0.0);
+  for (std::size_t s = 0; s < slots; ++s) updateInformation(static_cast<std::int32_t>(s));
   ++stamp_.revision;
 }
 

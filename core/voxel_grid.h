@@ -134,10 +134,10 @@ class VoxelGrid {
   const std::vector<std::uint8_t>& stateArray() const { return state_; }
   const std::vector<std::int32_t>& slotArray() const { return surface_slot_; }
   const std::vector<double>& covarianceArray() const { return covariance_; }  // 6 per slot
-  // Derived from the covariance whenever it is set or restored (not saved): its eigenvalues (m^2,
-  // ascending, at least kMinVariance) and unit eigenvectors, 12 per slot: l0 l1 l2 q0 q1 q2.
-  const std::vector<double>& covarianceEigenArray() const { return covariance_eigen_; }
-  static constexpr double kMinVariance = 1e-12;
+  // Derived from the covariance whenever it is set or restored (not saved): the invariants of its
+  // information matrix from its eigen-decomposition, kInformationEigenSize (16) per slot, laid
+  // out as core/rank_one_ci.h says.
+  const std::vector<double>& surfaceInformationArray() const { return surface_information_; }
   const std::vector<Eigen::Vector3f>& viewArray() const { return views_; }    // K per slot
   const std::vector<std::uint8_t>& numViewsArray() const { return num_views_; }
   const std::vector<Eigen::Vector3f>& surfacePointArray() const { return surface_point_; }
@@ -168,7 +168,7 @@ class VoxelGrid {
   int ground_layer_;
   float threshold_log_odds_;
 
-  void updateEigen(std::int32_t s);
+  void updateInformation(std::int32_t s);
 
   std::vector<float> log_odds_;
   std::vector<std::uint8_t> state_;
@@ -176,7 +176,7 @@ class VoxelGrid {
 
   std::vector<std::int64_t> slot_voxel_;
   std::vector<double> covariance_;
-  std::vector<double> covariance_eigen_;
+  std::vector<double> surface_information_;
   std::vector<std::uint8_t> num_views_;
   std::vector<Eigen::Vector3f> views_;
   std::vector<Eigen::Vector3f> surface_point_;

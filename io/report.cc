@@ -20,7 +20,7 @@ const char* const kMetricsCsvHeader =
     "view,mission_time_s,decision_wall_s,decision_cpu_s,path_length_m,global_uncertainty,explored_voxels,"
     "surface_observed_frac,surface_good_frac,direction_change_deg,gain,cost,utility,t_critical_s,"
     "return_time_s,margin_s,x_m,y_m,z_m,yaw_deg,pitch_deg,candidates_sampled,candidates_reachable,"
-    "time_cost_active";
+    "predicted_frames,time_cost_active";
 
 namespace {
 
@@ -118,6 +118,7 @@ ordered_json viewJson(const ViewRecord& v) {
   o["pitch_deg"] = jnum(radToDeg(v.pose.pitch_rad));
   o["candidates_sampled"] = v.candidates_sampled;
   o["candidates_reachable"] = v.candidates_reachable;
+  o["predicted_frames"] = v.predicted_frames;
   o["time_cost_active"] = v.time_cost_active;
   return o;
 }
@@ -309,7 +310,7 @@ std::string metricsCsv(const MissionResult& result) {
            g(v.pose.position_m.x()) + "," + g(v.pose.position_m.y()) + "," + g(v.pose.position_m.z()) + "," +
            g(radToDeg(v.pose.yaw_rad)) + "," + g(radToDeg(v.pose.pitch_rad)) + "," +
            std::to_string(v.candidates_sampled) + "," + std::to_string(v.candidates_reachable) + "," +
-           (v.time_cost_active ? "1" : "0") + "\n";
+           std::to_string(v.predicted_frames) + "," + (v.time_cost_active ? "1" : "0") + "\n";
   }
   return out;
 }

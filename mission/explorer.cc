@@ -56,6 +56,7 @@ struct Scored {
   CostBreakdown cost;
   double utility = -std::numeric_limits<double>::infinity();
   double return_time_s = 0; // from the candidate
+  int frames = 0;           // predicted frames scored
 };
 
 // Poses every `spacing_m` along `path` and at its end, yaw towards the axis, fixed pitch.
@@ -210,6 +211,7 @@ struct Explorer::Impl {
           continue;
         }
         predictedViews(c.path, config.gain.frame_spacing_m, axis_xy, pitch_rad, views);
+        c.frames = static_cast<int>(views.size());
         c.gain = gain_model->expectedGain(grid, views, scratch);
         CostInputs in;
         in.path_length_m = c.path_length_m;
@@ -253,7 +255,7 @@ struct Explorer::Impl {
     double t_critical = 0;
     bool time_cost_active = false;
     std::vector<Scored> cands;
-    int sampled = 0, best = -1, reachable = 0, out_of_time = 0;
+    int sampled = 0, best = -1, reachable = 0, out_of_time = 0, frames = 0;
     double best_gain = 0;
   };
   Decide decide() {
@@ -287,6 +289,7 @@ struct Explorer::Impl {
     score(d.cands, *d.field, d.time_cost_active);
     for (int i = 0; i < static_cast<int>(d.cands.size()); ++i) {
       d.out_of_time += d.cands[i].out_of_time ? 1 : 0;
+      d.frames += d.cands[i].frames;
       if (!d.cands[i].valid) continue;
       ++d.reachable;
       d.best_gain = std::max(d.best_gain, d.cands[i].gain);
@@ -358,7 +361,8 @@ struct Explorer::Impl {
       const bool time_cost_active = d.time_cost_active;
       if (time_cost_active) t_critical_first_s = std::min(t_critical_first_s, t_s);
       std::vector<Scored>& cands = d.cands;
-      const int sampled = d.sampled, best = d.best, reachable = d.reachable, out_of_time = d.out_of_time;
+      const int sampled = d.sampled, best = d.best, reachable = d.reachable, out_of_time = d.out_of_time,
+                frames = d.frames;
       const double best_gain = d.best_gain;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const double cpu = cpuSeconds() - cpu0;
@@ -448,6 +452,7 @@ struct Explorer::Impl {
       v.time_cost_active = time_cost_active;
       v.candidates_sampled = sampled;
       v.candidates_reachable = reachable;
+      v.predicted_frames = frames;
       v.direction_change_deg = std::numeric_limits<double>::quiet_NaN();
       result.views.push_back(v);
       last_field = std::move(field);

@@ -48,6 +48,7 @@ struct ViewRecord {
   bool time_cost_active = false;
   int candidates_sampled = 0;        // candidates on the hull
   int candidates_reachable = 0;      // with a path and within the return guarantee
+  int predicted_frames = 0;          // frames whose gain was computed, over all candidates
 };
 
 struct MissionResult {

@@ -2,7 +2,9 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -61,12 +63,9 @@ TEST(ClosedFormCiWeight, EqualsBruteForceOnRandomSpd) {
   }
 }
 
-// VoxelGrid::covarianceEigenArray's 12 values for a covariance.
-std::array<double, 12> eigenOf(const Eigen::Matrix3d& C) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  std::array<double, 12> e{};
-  for (int k = 0; k < 3; ++k) e[k] = es.eigenvalues()[k];
-  Eigen::Map<Eigen::Matrix3d>(e.data() + 3) = es.eigenvectors();
+std::array<double, kInformationEigenSize> eigenOf(const Eigen::Matrix3d& C) {
+  std::array<double, kInformationEigenSize> e{};
+  informationEigen(C, e.data());
   return e;
 }
 
@@ -103,9 +102,10 @@ TEST(RankOneCi, EqualsTheGeneralClosedFormAndBruteForce) {
     b.along = std::pow(10.0, logscale(rng));
     b.across = std::pow(10.0, logscale(rng));
     const auto e = eigenOf(C);
-    const CiInvariants inv = ciInvariantsOfEigen(e.data());
-    ASSERT_TRUE(inv.valid);
-    const double fast = rankOneCiMaxDeterminant(inv, b.along, b.across, b.d);
+    ASSERT_TRUE(informationValid(e.data()));
+    const Eigen::Matrix3d A_exact = C.cast<long double>().inverse().cast<double>();
+    EXPECT_LT((informationMatrix(e.data()) - A_exact).norm(), 1e-9 * A_exact.norm()) << "trial " << trial;
+    const double fast = rankOneCiMaxDeterminant(e.data(), b.along, b.across, b.d);
     const auto truth = static_cast<double>(bruteForceMaxDet(C.cast<long double>().inverse(), rankOneMatrix(b)));
     EXPECT_NEAR(fast, truth, 1e-8 * truth) << "trial " << trial;
     double general = 0;
@@ -128,24 +128,28 @@ TEST(RankOneCi, VoxelSeenOnceKeepsItsDigits) {
   const Eigen::Matrix<long double, 3, 1> d1l = d1.cast<long double>();
   const Matrix3l A_exact = d1l * d1l.transpose() / static_cast<long double>(smax) +
                            (Matrix3l::Identity() - d1l * d1l.transpose()) / static_cast<long double>(lat);
-  const CiInvariants inv = ciInvariantsOfEigen(eigenOf(C).data());
+  const auto info = eigenOf(C);
   const auto det_exact = static_cast<double>(A_exact.determinant());
-  EXPECT_NEAR(inv.det_a, det_exact, 3e-4 * det_exact);
+  EXPECT_NEAR(info[6], det_exact, 3e-4 * det_exact);
   RankOneInformation b;  // the second view's pair: depth variance 1e-3 m^2
   b.d = Eigen::Vector3d(0.6, 0.8, 0.0);
   b.along = 1e3;
   b.across = 1.0 / lat;
   const auto truth = static_cast<double>(bruteForceMaxDet(A_exact, rankOneMatrix(b)));
-  EXPECT_NEAR(rankOneCiMaxDeterminant(inv, b.along, b.across, b.d), truth, 3e-4 * truth);
+  EXPECT_NEAR(rankOneCiMaxDeterminant(info.data(), b.along, b.across, b.d), truth, 3e-4 * truth);
 }
 
 TEST(RankOneCi, EqualShapesAndInvalidInput) {
   // B = A (C = 0.01 I, along = across = 100): det is 1e6 for every w.
   const auto e = eigenOf(Eigen::Matrix3d::Identity() * 0.01);
-  EXPECT_NEAR(rankOneCiMaxDeterminant(ciInvariantsOfEigen(e.data()), 100.0, 100.0, Eigen::Vector3d::UnitX()), 1e6,
-              1e-6);
-  const double singular[12] = {0, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 1};
-  EXPECT_FALSE(ciInvariantsOfEigen(singular).valid);
+  EXPECT_NEAR(rankOneCiMaxDeterminant(e.data(), 100.0, 100.0, Eigen::Vector3d::UnitX()), 1e6, 1e-6);
+  double isotropic[kInformationEigenSize];
+  informationEigenIsotropic(0.01, isotropic);
+  EXPECT_EQ(std::vector<double>(isotropic, isotropic + kInformationEigenSize), std::vector<double>(e.begin(), e.end()));
+  // A covariance with an infinite eigenvalue has no information along it: det A = 0, invalid.
+  double infinite[kInformationEigenSize];
+  informationEigenIsotropic(std::numeric_limits<double>::infinity(), infinite);
+  EXPECT_FALSE(informationValid(infinite));
 }
 
 TEST(ClosedFormCiWeight, OneDimensionKeepsTheSmallerVariance) {

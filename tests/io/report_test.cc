@@ -88,6 +88,7 @@ ViewRecord record(int view, double u, std::int64_t explored, double path_m, doub
   v.time_cost_active = view == 2;
   v.candidates_sampled = 100;
   v.candidates_reachable = 90 + view;
+  v.predicted_frames = 2500 + view;
   return v;
 }
 
@@ -237,13 +238,13 @@ TEST(MissionReport, MetricsCsvHeaderIsExactAndRowsParseBack) {
             "view,mission_time_s,decision_wall_s,decision_cpu_s,path_length_m,global_uncertainty,explored_voxels,"
             "surface_observed_frac,surface_good_frac,direction_change_deg,gain,cost,utility,t_critical_s,"
             "return_time_s,margin_s,x_m,y_m,z_m,yaw_deg,pitch_deg,candidates_sampled,candidates_reachable,"
-            "time_cost_active");
+            "predicted_frames,time_cost_active");
   const std::vector<std::string> header = split(l[0], ',');
-  ASSERT_EQ(header.size(), 24u);
+  ASSERT_EQ(header.size(), 25u);
   for (int k = 0; k < 3; ++k) {
     const ViewRecord& v = r.views[k];
     const std::vector<std::string> f = split(l[k + 1], ',');
-    ASSERT_EQ(f.size(), 24u) << l[k + 1];
+    ASSERT_EQ(f.size(), 25u) << l[k + 1];
     auto col = [&](const std::string& name) -> const std::string& {
       return f[std::find(header.begin(), header.end(), name) - header.begin()];
     };
@@ -273,6 +274,7 @@ TEST(MissionReport, MetricsCsvHeaderIsExactAndRowsParseBack) {
     EXPECT_NEAR(std::stod(col("pitch_deg")), 45.0, 1e-9);
     EXPECT_EQ(std::stoi(col("candidates_sampled")), 100);
     EXPECT_EQ(std::stoi(col("candidates_reachable")), v.candidates_reachable);
+    EXPECT_EQ(std::stoi(col("predicted_frames")), v.predicted_frames);
     EXPECT_EQ(col("time_cost_active"), k == 1 ? "1" : "0");
   }
 }
