@@ -91,16 +91,34 @@ inline double occupiedVoxelGainRankOne(const S& s, const Eigen::Vector3d& c_k, c
   if (!informationValid(info)) return 0.0;
   const double det_a = info[6];
   const Eigen::Vector3d x = s.center();
-  double best_det = 0.0;
-  auto consider = [&](const RankOneInformation& b) {
-    best_det = std::max(best_det, rankOneCiMaxDeterminant(info, b.along, b.across, b.d));
-  };
   const int num_views = s.numViews();
   const Eigen::Vector3f* views = s.views();
   if (num_views == 0) {
-    consider(singleViewInformationParts(x, c_k, p.depth));
-  } else {
-    for (int k = 0; k < num_views; ++k) consider(pairInformationParts(x, views[k].cast<double>(), c_k, p.depth));
+    const RankOneInformation b = singleViewInformationParts(x, c_k, p.depth);
+    const double best_det = rankOneCiMaxDeterminant(info, b.along, b.across, b.d);
+    if (!(best_det > det_a)) return 0.0;
+    return 0.5 * std::log(best_det / det_a);
+  }
+  // pairInformationParts for each stored view, without normalising the ray or inverting twice:
+  // d only enters as (q_j . xi)^2 / |xi|^2, and sigma_lat^2 = |xi|^2 (sigma_img / f)^2.
+  const double smax = p.depth.sigma_max_sq;
+  const double k_lat = (p.depth.sigma_img_px / p.depth.focal_px) * (p.depth.sigma_img_px / p.depth.focal_px);
+  const Eigen::Vector3d a = x - c_k;
+  double best_det = 0.0;
+  for (int k = 0; k < num_views; ++k) {
+    const Eigen::Vector3d c_i = views[k].cast<double>();
+    const Eigen::Vector3d xi = x - c_i;
+    const double xi2 = xi.squaredNorm();
+    double det;
+    if (xi2 > 1e-24) {
+      const double lat = std::min(std::max(xi2 * k_lat, 1e-12), smax);
+      const double along = 1.0 / std::max(depthVarianceOf(xi, a, xi2, p.depth), 1e-12);
+      det = rankOneCiMaxDeterminant(info, along, 1.0 / lat, xi, 1.0 / xi2);
+    } else {
+      const RankOneInformation b = pairInformationParts(x, c_i, c_k, p.depth);
+      det = rankOneCiMaxDeterminant(info, b.along, b.across, b.d);
+    }
+    best_det = std::max(best_det, det);
   }
   if (!(best_det > det_a)) return 0.0;
   return 0.5 * std::log(best_det / det_a);

@@ -188,10 +188,10 @@ struct SkippingWalk {
       const double t_exit = a_star == 0 ? e0 : (a_star == 1 ? e1 : e2);
       if (t_exit >= r.len) return false;  // the ray ends inside the free block
       for (int a = 0; a < 3; ++a) {  // an axis that does not move has t_delta = DBL_MAX, no faces
+        // ceil(x), 0 for no face ahead (truncation is towards 0); within 1e-9 of a whole number
+        // x counts as that number: a tie between two axes.
         const double x = (t_exit - r.t_max[a]) * faces_per_m[a];
-        int c = static_cast<int>(x);
-        c += static_cast<int>(c < x);  // ceil(x) for x > -1 ...
-        c = std::max(c, 0);            // ... and no face behind
+        int c = std::max(0, static_cast<int>(x + (1.0 - 1e-9)));
         c = a == a_star ? d : c;
         r.key[a] += r.step[a] * c;
         r.t_max[a] += c * r.t_delta[a];

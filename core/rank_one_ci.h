@@ -5,9 +5,9 @@
 // w in [0, 1] that closedFormCiWeight finds, in O(1) from the eigen-decomposition of A, without
 // forming B, an adjugate or a determinant per w.
 //
-// With v = 1 - w and C = A^-1, the matrix determinant lemma and adj(w A + c I) =
+// With u = 1 - w and C = A^-1, the matrix determinant lemma and adj(w A + c I) =
 // w^2 adj A + w c (tr A I - A) + c^2 I give det(w A + (1 - w) B) as a cubic in Bernstein form,
-//   f(w) = k3 w^3 + k2 w^2 v + k1 w v^2 + k0 v^3,
+//   f(w) = k3 w^3 + k2 w^2 u + k1 w u^2 + k0 u^3,
 //   k3 = det A,                     k2 = det A (a (tr C - d^T C d) + (a + b) d^T C d),
 //   k1 = a ((a + b)(tr A - d^T A d) + a d^T A d),   k0 = a^2 (a + b) = det B,
 // whose coefficients are sums of non-negative terms (tr A >= d^T A d, tr C >= d^T C d), so that
@@ -38,14 +38,16 @@ inline bool informationValid(const double* info) { return info[6] > 0 && std::is
 
 // max over w in [0, 1] of det(w A + (1 - w) B), B = along d d^T + across (I - d d^T), A given by
 // its invariants. a + b is passed as `along` itself: forming it from b would cancel.
-inline double rankOneCiMaxDeterminant(const double* info, double along, double across, const Eigen::Vector3d& d) {
+// `v` is d or any multiple of it, with inv_norm_sq = 1 / |v|^2 (d enters only as (q_j . d)^2).
+inline double rankOneCiMaxDeterminant(const double* info, double along, double across, const Eigen::Vector3d& v,
+                                      double inv_norm_sq = 1.0) {
   const double a = across, ab = along;
   // d in the eigenbasis: s_j = (q_j . d)^2; 1 - s_j is summed from the other two.
   const double* q = info + 7;
   double s[3];
   for (int j = 0; j < 3; ++j) {
-    const double e = q[3 * j] * d.x() + q[3 * j + 1] * d.y() + q[3 * j + 2] * d.z();
-    s[j] = e * e;
+    const double e = q[3 * j] * v.x() + q[3 * j + 1] * v.y() + q[3 * j + 2] * v.z();
+    s[j] = e * e * inv_norm_sq;
   }
   const double o[3] = {s[1] + s[2], s[0] + s[2], s[0] + s[1]};
   const double* m = info;       // eigenvalues of A
@@ -59,7 +61,7 @@ inline double rankOneCiMaxDeterminant(const double* info, double along, double a
   // log f is concave on [0, 1] (f = det B prod_j (1 + w l_j), l the eigenvalues of A - B relative
   // to B), so f' changes sign at most once there, from + to -: f'(0) <= 0 puts the maximum at
   // w = 0, f'(1) >= 0 at w = 1, otherwise at the one root of f' in (0, 1).
-  // f'(w) / 3 = e0 v^2 + 2 e1 w v + e2 w^2, e the differences of the Bernstein coefficients
+  // f'(w) / 3 = e0 u^2 + 2 e1 w u + e2 w^2 (u = 1 - w), e the differences of the Bernstein coefficients
   // (k0, k1 / 3, k2 / 3, k3).
   constexpr double kThird = 1.0 / 3.0;
   const double e0 = k1 * kThird - k0;
@@ -79,8 +81,8 @@ inline double rankOneCiMaxDeterminant(const double* info, double along, double a
     w = (w1 > 0.0 && w1 < 1.0) ? w1 : w2;
   }
   w = std::min(1.0, std::max(0.0, w));
-  const double v = 1.0 - w;
-  const double best = ((k3 * w + k2 * v) * w + k1 * v * v) * w + k0 * v * v * v;
+  const double u = 1.0 - w;
+  const double best = ((k3 * w + k2 * u) * w + k1 * u * u) * w + k0 * u * u * u;
   return std::max(best, std::max(k0, k3));
 }
 
