@@ -46,8 +46,10 @@ void BM_Integrate(benchmark::State& state) {
 }
 BENCHMARK(BM_Integrate)->Arg(256)->Arg(1020)->Unit(benchmark::kMillisecond);
 
+// Arg 0: the dense engine; 1: the OctoMap reference; 2: the dense engine from views 20 m from the
+// axis, outside the box (as candidates 5 m off a structure often are: rays are clipped first).
 void BM_FrameGain(benchmark::State& state) {
-  const bool reference = state.range(0) != 0;
+  const bool reference = state.range(0) == 1;
   const MapOptions map;
   const CameraOptions camera;
   GainOptions gain;
@@ -57,7 +59,14 @@ void BM_FrameGain(benchmark::State& state) {
   const ReferenceGain ref(gain, camera, map);
   const auto tree = toOcTree(grid);
   const ReferenceSideData side = makeReferenceSideData(grid);
-  const std::vector<Pose> poses = benchmarkGainPoses();
+  std::vector<Pose> poses = benchmarkGainPoses();
+  if (state.range(0) == 2) {
+    const Eigen::Vector2d axis = benchmarkBox().center().head<2>();
+    for (Pose& p : poses) {
+      const Eigen::Vector2d r = (p.position_m.head<2>() - axis).normalized();
+      p.position_m.head<2>() = axis + 20.0 * r;
+    }
+  }
   GainScratch scratch;
   dense->frameGain(grid, poses[0], scratch);
   const std::int64_t s0 = scratch.voxel_steps, r0 = ref.voxelSteps();
@@ -70,9 +79,9 @@ void BM_FrameGain(benchmark::State& state) {
   state.counters["voxel_steps_per_frame"] = steps / state.iterations();
   state.counters["ns_per_voxel_step"] =
       benchmark::Counter(steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetLabel(reference ? "octomap reference" : "dense");
+  state.SetLabel(reference ? "octomap reference" : (state.range(0) == 2 ? "dense, views outside the box" : "dense"));
 }
-BENCHMARK(BM_FrameGain)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameGain)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // Both engines timed in one loop on identical rays and map; the counter is the ratio.
 void BM_FrameGainSpeedup(benchmark::State& state) {
