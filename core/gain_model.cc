@@ -149,9 +149,31 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   // box (space outside the box adds nothing), which saves the steps of views outside the box.
   const Eigen::Vector3d lo = f.key_offset.cast<double>() * f.res;
   const Eigen::Vector3d hi = lo + Eigen::Vector3d(nx, ny, nz) * f.res;
-  // From a view inside the box every ray starts at the view.
+  // From a view inside the box every ray starts at the view. From outside, a ray outside the
+  // camera image of the box misses it: when the box is in front of the camera, that image lies in
+  // the bounding rectangle of its corners' images (with a margin far above rounding), and such
+  // rays are dropped without clipping them.
   const bool inside = (o.cast<double>().array() >= lo.array()).all() && (o.cast<double>().array() <= hi.array()).all();
+  double u0 = -1e300, u1 = 1e300, v0 = -1e300, v1 = 1e300;
+  if (!inside) {
+    bool in_front = true;
+    double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+    for (int c = 0; c < 8 && in_front; ++c) {
+      const Eigen::Vector3d corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+      const Eigen::Vector3d q = R.transpose() * (corner - o.cast<double>());
+      in_front = q.z() > 1e-3;
+      umin = std::min(umin, q.x() / q.z());
+      umax = std::max(umax, q.x() / q.z());
+      vmin = std::min(vmin, q.y() / q.z());
+      vmax = std::max(vmax, q.y() / q.z());
+    }
+    if (in_front) {
+      constexpr double kMargin = 1e-4;  // in image-plane units (rad near the axis)
+      u0 = umin - kMargin, u1 = umax + kMargin, v0 = vmin - kMargin, v1 = vmax + kMargin;
+    }
+  }
   for (const auto& d : rays) {
+    if (d.x() < u0 * d.z() || d.x() > u1 * d.z() || d.y() < v0 * d.z() || d.y() > v1 * d.z()) continue;
     const Eigen::Vector3f dir = (R * d).cast<float>();
     Eigen::Vector3f start = o;
     if (!inside && !clipToBox(o, dir, range, lo, hi, f.res, &start)) continue;  // the ray misses the box

@@ -158,9 +158,28 @@ template <class S>
 // ---- expected_uncertainty (the paper's, MODEL 5) ----
 struct ExpectedUncertaintyPolicy {
   PolicyParams p;
-  struct Ray { double p_vis = 1.0; };
-  struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
-  void beginRay(Ray& r) const { r.p_vis = 1.0; }
+  // The unknown voxels' gains p_vis (ln(sigma_max^2 / k^2) - ln r^2), k = sigma_img / f, summed per
+  // visibility class: the j-th unknown voxel of a ray has p_vis = (1 - p_unknown)^j whatever the
+  // ray, so each class keeps its count and the product of its r^2 (as mantissa and binary
+  // exponent) and a frame takes one logarithm per class instead of one per voxel. The same sum to
+  // rounding; a clamped sigma_lat^2 (or a class beyond kClasses) is added on its own.
+  static constexpr int kClasses = 24;
+  struct Ray {
+    double p_vis = 1.0;
+    int j = 0;  // unknown voxels met so far
+  };
+  struct Frame {
+    double sum = 0.0;
+    Eigen::Vector3d view_m;
+    int count[kClasses] = {};
+    int exponent[kClasses] = {};
+    double product[kClasses];
+    double p_vis[kClasses];
+    Frame() {
+      for (int j = 0; j < kClasses; ++j) product[j] = p_vis[j] = 1.0;
+    }
+  };
+  void beginRay(Ray& r) const { r = Ray{}; }
   template <class S>
   bool visit(S& s, Ray& r, Frame& f) const {
     switch (s.state()) {
@@ -172,12 +191,40 @@ struct ExpectedUncertaintyPolicy {
       case VoxelState::Unknown:
         break;
     }
-    if (s.firstVisit()) f.sum += r.p_vis * unknownVoxelGain((s.center() - f.view_m).squaredNorm(), p);
+    if (s.firstVisit()) {
+      const double r2 = (s.center() - f.view_m).squaredNorm();
+      const double k = p.depth.sigma_img_px / p.depth.focal_px;
+      const double lat = r2 * (k * k);
+      if (r.j < kClasses && lat > 1e-12 && lat < p.depth.sigma_max_sq) {
+        ++f.count[r.j];
+        f.p_vis[r.j] = r.p_vis;
+        double& m = f.product[r.j];
+        m *= r2;
+        if (!(m < 1e200 && m > 1e-200)) {
+          int e = 0;
+          m = std::frexp(m, &e);
+          f.exponent[r.j] += e;
+        }
+      } else {
+        f.sum += r.p_vis * unknownVoxelGain(r2, p);
+      }
+    }
     r.p_vis *= 1.0 - p.unknown_occupancy;
+    ++r.j;
     return r.p_vis >= p.min_visibility;
   }
   void endRay(Ray&, Frame&) const {}
-  double value(const Frame& f) const { return f.sum; }
+  double value(const Frame& f) const {
+    const double k = p.depth.sigma_img_px / p.depth.focal_px;
+    const double per_voxel = std::log(p.depth.sigma_max_sq / (k * k));
+    double sum = f.sum;
+    for (int j = 0; j < kClasses; ++j) {
+      if (f.count[j] == 0) continue;
+      const double ln_product = std::log(f.product[j]) + f.exponent[j] * 0.69314718055994530942;
+      sum += f.p_vis[j] * (f.count[j] * per_voxel - ln_product);
+    }
+    return sum;
+  }
 };
 
 // ---- occlusion_aware / unobserved_voxel (Isler et al.) ----

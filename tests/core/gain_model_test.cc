@@ -1,12 +1,14 @@
 #include "core/gain_model.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/depth_uncertainty.h"
 #include "core/error.h"
 #include "core/gain_policies.h"
+#include "core/gain_walk.h"
 #include "core/octomap_convert.h"
 #include "core/reference_gain.h"
 #include "core/synthetic.h"
@@ -61,6 +63,53 @@ TEST(GainModel, VisibilityCutStopsTheRay) {
   h.gain.min_visibility = 0.3;  // after two unknown voxels P_vis = 0.25 < 0.3
   const double expected = unknownGain(1.25, h.camera, h.map) + 0.5 * unknownGain(1.75, h.camera, h.map);
   EXPECT_NEAR(h.gainOf("expected_uncertainty"), expected, 1e-9 * expected);
+}
+
+// The unknown voxels' gains are summed per visibility class with one logarithm per class; here
+// against a plain sum with one logarithm per voxel, on a map that is all unknown, with rays that
+// go on through 40 unknown voxels (beyond the 24 classes) and classes whose products of r^2 need
+// renormalising many times.
+TEST(GainModel, UnknownGainPerClassEqualsAPlainSum) {
+  MapOptions map;
+  CameraOptions camera;
+  GainOptions gain;
+  gain.rays_per_axis = 16;
+  gain.min_visibility = 1e-12;
+  const VoxelGrid grid(benchmarkBox(), map);
+  Pose pose;
+  pose.position_m = Eigen::Vector3d(0.3, -2.1, 7.7);
+  pose.yaw_rad = 0.4;
+  pose.pitch_rad = degToRad(30.0);
+  GainScratch scratch;
+  const double fast = makeGainModel(gain, camera, map)->frameGain(grid, pose, scratch);
+
+  const detail::DdaFrame f(grid);
+  const Eigen::Matrix3d R = rotationWorldCamera(pose.yaw_rad, pose.pitch_rad);
+  const Eigen::Vector3f o = f.toFrame(pose.position_m);
+  const double k = camera.sigma_img_px / camera.modelFocalPx();
+  std::vector<bool> seen(static_cast<std::size_t>(grid.size()), false);
+  double plain = 0;
+  int deep = 0;
+  for (const Eigen::Vector3d& d : gainRayDirections(gain.rays_per_axis, camera.fov_deg)) {
+    const Eigen::Vector3f dir = (R * d).cast<float>();
+    double p_vis = 1.0;
+    int j = 0;
+    detail::walkOctoRay(f, o, o + dir * static_cast<float>(camera.max_range_m), [&](int kx, int ky, int kz) {
+      const Eigen::Vector3i key = Eigen::Vector3i(kx, ky, kz) - f.key_offset;
+      if (!grid.inside(key)) return false;
+      const std::int64_t i = grid.index(key.x(), key.y(), key.z());
+      if (!seen[static_cast<std::size_t>(i)]) {
+        seen[static_cast<std::size_t>(i)] = true;
+        const double r2 = (grid.center(i) - pose.position_m).squaredNorm();
+        plain += p_vis * std::log(map.sigma_max_sq_m2 / (r2 * k * k));
+      }
+      p_vis *= 0.5;
+      deep = std::max(deep, ++j);
+      return p_vis >= gain.min_visibility;
+    });
+  }
+  EXPECT_GE(deep, 30);
+  EXPECT_NEAR(fast, plain, 1e-9 * plain);
 }
 
 TEST(GainModel, VoxelCountsOncePerFrame) {
@@ -180,9 +229,11 @@ TEST(GainModel, DenseEqualsOctoMapReferenceForEveryModel) {
   const auto tree = toOcTree(grid);
   const ReferenceSideData side = makeReferenceSideData(grid);
   std::vector<Pose> poses = benchmarkGainPoses();
-  poses.resize(4);
-  poses[1].position_m = Eigen::Vector3d(-20.0, 3.0, 9.0);  // outside the box
+  poses.resize(5);
+  poses[1].position_m = Eigen::Vector3d(-20.0, 3.0, 9.0);  // outside the box, the box in front
   poses[1].yaw_rad = yawTowardsAxis(poses[1].position_m, {0.0, 0.0});
+  poses[4].position_m = Eigen::Vector3d(-16.0, -3.0, 6.0);  // outside, turned away: corners behind
+  poses[4].yaw_rad = yawTowardsAxis(poses[4].position_m, {0.0, 0.0}) + degToRad(70.0);
   for (const auto& n : gainModelNames()) {
     GainOptions g;
     g.model = n;
