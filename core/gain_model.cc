@@ -140,6 +140,11 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   // The paper's gain skips free space (the same voxels reach the policy, in fewer steps).
   constexpr bool kSkipFree = std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value;
   const std::uint8_t* free_distance = kSkipFree ? scratch.freeDistance(g) : nullptr;
+  detail::SkippingWalk walk;
+  {
+    const int offset[3] = {ox, oy, oz}, n[3] = {nx, ny, nz};
+    walk.setGrid(offset, n);
+  }
   DenseSample s;
   s.g = &g;
   s.visited = scratch.visited.data();
@@ -181,15 +186,18 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
     policy.beginRay(ray);
     const Eigen::Vector3f end = o + dir * range;
     if constexpr (kSkipFree) {
-      const int offset[3] = {ox, oy, oz}, n[3] = {nx, ny, nz};
-      detail::walkGridSkipping(f, start, end, offset, n, free_distance, steps, [&](std::int64_t i, const int* key) {
-        s.i = i;
-        s.st = static_cast<VoxelState>(state[i]);
-        s.key[0] = key[0];
-        s.key[1] = key[1];
-        s.key[2] = key[2];
-        return policy.visit(s, ray, frame);
-      });
+      if (walk.start(f, start, end)) {
+        const auto non_free = [&](std::int64_t i, const int* key) {
+          s.i = i;
+          s.st = static_cast<VoxelState>(state[i]);
+          s.key[0] = key[0];
+          s.key[1] = key[1];
+          s.key[2] = key[2];
+          return policy.visit(s, ray, frame);
+        };
+        while (walk.step(free_distance, steps, non_free)) {
+        }
+      }
     } else {
       bool entered = false;
       detail::walkOctoRay(f, start, end, [&](int kx, int ky, int kz) {

@@ -121,17 +121,16 @@ inline bool walkOctoRay(const DdaFrame& f, const Eigen::Vector3f& origin, const 
 
 // The walk of walkOctoRay restricted to a dense grid of n[0] x n[1] x n[2] voxels whose key 0 is
 // world key `offset`, with free-space skipping. `free_distance[i]` is 0 for a non-free voxel and
-// otherwise its Chebyshev distance D (voxels) to the nearest non-free one: free voxels are
-// passed over without calling `non_free`, and from a voxel with D >= 2 the walk jumps over the
-// block of voxels within D - 1 of it (all free) in one step. non_free(i, key) is called for each non-free voxel, i its linear
-// index and key its world key, and returns false to stop the ray. The walk starts where the ray
-// enters the grid and stops where it leaves it. The voxel sequence is computeRayKeys' with the
-// free voxels of the jumps left out, except where a jump's face count and the step-by-step sums
-// of t_delta round differently at a tie between two axes. `steps` counts the voxels met inside
-// the grid (a jump counts one).
+// otherwise its Chebyshev distance D (voxels) to the nearest non-free one: free voxels are passed
+// over without a call, and from a voxel with D >= 2 the walk jumps over the block of voxels
+// within D - 1 of it (all free) in one step. The walk starts where the ray enters the grid and
+// stops where it leaves it. The voxel sequence is computeRayKeys' with the free voxels of the
+// jumps left out, except where a jump's face count and the step-by-step sums of t_delta round
+// differently at a tie between two axes.
 //
-// A resumable state, so that several rays can be walked in turns (their dependency chains then
-// overlap): start(), then step() until it returns false.
+// Use: setGrid() once, then per ray start() and step() until it returns false. step() calls
+// non_free(i, key) for each non-free voxel (i its linear index, key its world key; false stops
+// the ray) and counts in `steps` the voxels met inside the grid (a jump counts one).
 struct SkippingWalk {
   DdaRay r;
   std::int64_t i = 0;
@@ -148,16 +147,17 @@ struct SkippingWalk {
   std::int64_t indexOf() const {
     return (r.key[0] - offset[0]) + stride[1] * (r.key[1] - offset[1]) + stride[2] * (r.key[2] - offset[2]);
   }
-  // Returns false when the ray never reaches a voxel of the grid.
-  bool start(const DdaFrame& f, const Eigen::Vector3f& from, const Eigen::Vector3f& end, const int grid_offset[3],
-             const int grid_n[3]) {
-    if (!r.init(f, from, end)) return false;
+  void setGrid(const int grid_offset[3], const int grid_n[3]) {
     for (int a = 0; a < 3; ++a) {
       offset[a] = grid_offset[a];
       n[a] = grid_n[a];
     }
     stride[1] = n[0];
     stride[2] = static_cast<std::int64_t>(n[0]) * n[1];
+  }
+  // Returns false when the ray never reaches a voxel of the grid.
+  bool start(const DdaFrame& f, const Eigen::Vector3f& from, const Eigen::Vector3f& end) {
+    if (!r.init(f, from, end)) return false;
     for (int a = 0; a < 3; ++a) {
       index_step[a] = r.step[a] * stride[a];
       faces_per_m[a] = std::fabs(static_cast<double>(r.dir[a])) * f.res_factor;
@@ -207,15 +207,5 @@ struct SkippingWalk {
     return true;
   }
 };
-
-template <class NonFree>
-inline void walkGridSkipping(const DdaFrame& f, const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
-                             const int offset[3], const int n[3], const std::uint8_t* free_distance,
-                             std::int64_t& steps, NonFree&& non_free) {
-  SkippingWalk w;
-  if (!w.start(f, origin, end, offset, n)) return;
-  while (w.step(free_distance, steps, non_free)) {
-  }
-}
 
 }  // namespace vantage::detail
