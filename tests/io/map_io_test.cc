@@ -60,6 +60,9 @@ TEST_F(MapIoTest, RoundTripIsBitForBit) {
   const VoxelGrid loaded = loadMap(stem);
   EXPECT_TRUE(loaded == state());
   EXPECT_TRUE(loadMap(stem + ".ot") == state());
+  // The information derived from each covariance (not saved) comes back bit for bit too, so a
+  // loaded map gives the same gains.
+  EXPECT_EQ(loaded.surfaceInformationArray(), state().surfaceInformationArray());
   // The .ot is a standard OcTree (what octovis opens) with the occupancy of the map.
   std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(stem + ".ot"));
   auto* tree = dynamic_cast<octomap::OcTree*>(t.get());
