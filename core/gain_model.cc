@@ -140,6 +140,7 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   // The paper's gain skips free space (the same voxels reach the policy, in fewer steps).
   constexpr bool kSkipFree = std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value;
   const std::uint8_t* free_distance = kSkipFree ? scratch.freeDistance(g) : nullptr;
+  const int origin_key[3] = {f.keyOf(o.x()), f.keyOf(o.y()), f.keyOf(o.z())};  // shared by unclipped rays
   detail::SkippingWalk walk;
   {
     const int offset[3] = {ox, oy, oz}, n[3] = {nx, ny, nz};
@@ -186,7 +187,7 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
     policy.beginRay(ray);
     const Eigen::Vector3f end = o + dir * range;
     if constexpr (kSkipFree) {
-      if (walk.start(f, start, end)) {
+      if (walk.start(f, start, end, start == o ? origin_key : nullptr)) {
         const auto non_free = [&](std::int64_t i, const int* key) {
           s.i = i;
           s.st = static_cast<VoxelState>(state[i]);

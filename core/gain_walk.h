@@ -52,9 +52,14 @@ struct DdaRay {
 
   // Returns false when origin and end share a voxel (computeRayKeys returns no key).
   bool init(const DdaFrame& f, const Eigen::Vector3f& origin, const Eigen::Vector3f& end) {
-    key[0] = f.keyOf(origin.x());
-    key[1] = f.keyOf(origin.y());
-    key[2] = f.keyOf(origin.z());
+    const int origin_key[3] = {f.keyOf(origin.x()), f.keyOf(origin.y()), f.keyOf(origin.z())};
+    return init(f, origin, origin_key, end);
+  }
+  // The same with the origin's key given (the rays of a frame share it).
+  bool init(const DdaFrame& f, const Eigen::Vector3f& origin, const int origin_key[3], const Eigen::Vector3f& end) {
+    key[0] = origin_key[0];
+    key[1] = origin_key[1];
+    key[2] = origin_key[2];
     key_end[0] = f.keyOf(end.x());
     key_end[1] = f.keyOf(end.y());
     key_end[2] = f.keyOf(end.z());
@@ -155,9 +160,11 @@ struct SkippingWalk {
     stride[1] = n[0];
     stride[2] = static_cast<std::int64_t>(n[0]) * n[1];
   }
-  // Returns false when the ray never reaches a voxel of the grid.
-  bool start(const DdaFrame& f, const Eigen::Vector3f& from, const Eigen::Vector3f& end) {
-    if (!r.init(f, from, end)) return false;
+  // Returns false when the ray never reaches a voxel of the grid. `from_key` (optional) is the key
+  // of `from`.
+  bool start(const DdaFrame& f, const Eigen::Vector3f& from, const Eigen::Vector3f& end,
+             const int* from_key = nullptr) {
+    if (!(from_key != nullptr ? r.init(f, from, from_key, end) : r.init(f, from, end))) return false;
     for (int a = 0; a < 3; ++a) {
       index_step[a] = r.step[a] * stride[a];
       faces_per_m[a] = std::fabs(static_cast<double>(r.dir[a])) * f.res_factor;
