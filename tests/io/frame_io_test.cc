@@ -15,6 +15,7 @@
 #include "io/atomic_file.h"
 #include "io/recorded_sensor.h"
 #include "io/sim_camera.h"
+#include "temp_dir_test.h"
 
 namespace vantage::io {
 namespace {
@@ -22,16 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class FrameIoTest : public ::testing::Test {
+class FrameIoTest : public test_support::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("vantage_frame_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // A 24 x 24 frame of the ground seen from (1, 2, 6), yaw 30 deg, pitch 60 deg.
   static DepthFrame groundFrame() {
     const DepthRenderer renderer(TriangleMesh{}, true);
@@ -51,8 +44,6 @@ class FrameIoTest : public ::testing::Test {
   }
   json load(const std::string& path) { return json::parse(readFile(path)); }
   void save(const std::string& path, const json& j) { writeFileAtomic(path, j.dump(1)); }
-
-  fs::path dir_;
 };
 
 TEST_F(FrameIoTest, FrameFilesRoundTrip) {

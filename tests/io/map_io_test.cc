@@ -13,21 +13,15 @@
 
 #include "core/error.h"
 #include "core/synthetic.h"
+#include "temp_dir_test.h"
 
 namespace vantage::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-class MapIoTest : public ::testing::Test {
+class MapIoTest : public test_support::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("vantage_map_io_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   static const VoxelGrid& state() {
     static const VoxelGrid g = makeBenchmarkState(MapOptions{}, CameraOptions{}, 32);
     return g;
@@ -48,7 +42,6 @@ class MapIoTest : public ::testing::Test {
     }
     return "";
   }
-  fs::path dir_;
 };
 
 TEST_F(MapIoTest, RoundTripIsBitForBit) {

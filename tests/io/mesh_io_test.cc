@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "temp_dir_test.h"
 
 namespace vantage::io {
 namespace {
@@ -21,20 +22,8 @@ namespace fs = std::filesystem;
 
 const std::string kData = VANTAGE_TEST_DATA_DIR;
 
-class MeshIoTest : public ::testing::Test {
+class MeshIoTest : public test_support::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("vantage_mesh_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& bytes) {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p;
-  }
   std::string errorOf(const std::string& path) {
     try {
       readMesh(path);
@@ -43,7 +32,6 @@ class MeshIoTest : public ::testing::Test {
     }
     return "no error";
   }
-  fs::path dir_;
 };
 
 double area(const TriangleMesh& m) {

@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "temp_dir_test.h"
 
 namespace vantage::io {
 namespace {
@@ -34,21 +36,8 @@ std::string hex(const std::string& pairs) {
 // The first four header lines of a plain float x y z cloud.
 const std::string kXyzFloat = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
 
-class PcdIoTest : public ::testing::Test {
+class PcdIoTest : public test_support::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("vantage_pcd_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& content) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << content;
-    return path;
-  }
   // Reading `content` throws InputError with exactly "<path>: <message>".
   void expectError(const std::string& content, const std::string& message) {
     const std::string path = write("bad.pcd", content);
@@ -59,14 +48,19 @@ class PcdIoTest : public ::testing::Test {
       EXPECT_STREQ(e.what(), (path + ": " + message).c_str());
     }
   }
-
-  fs::path dir_;
 };
 
 void expectPoint(const Eigen::Vector3f& p, double x, double y, double z) {
   EXPECT_NEAR(p.x(), x, 1e-6);
   EXPECT_NEAR(p.y(), y, 1e-6);
   EXPECT_NEAR(p.z(), z, 1e-6);
+}
+
+// The cloud has exactly these points, in this order.
+void expectPoints(const PointCloudFrame& cloud, const std::vector<Eigen::Vector3d>& expected) {
+  ASSERT_EQ(cloud.points_m.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    expectPoint(cloud.points_m[k], expected[k].x(), expected[k].y(), expected[k].z());
 }
 
 TEST_F(PcdIoTest, AsciiWithViewpointTranslationSkipsRgb) {
@@ -88,10 +82,7 @@ TEST_F(PcdIoTest, AsciiWithViewpointTranslationSkipsRgb) {
   const PointCloudFrame cloud = readPointCloudPcd(path);
   EXPECT_EQ(cloud.origin_m, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(cloud.max_range_m, 20.0);  // the PointCloudFrame default
-  ASSERT_EQ(cloud.points_m.size(), 3u);
-  expectPoint(cloud.points_m[0], 1, 2, 3);
-  expectPoint(cloud.points_m[1], 2.5, 0, 3.25);
-  expectPoint(cloud.points_m[2], 0, 6, 13);
+  expectPoints(cloud, {{1, 2, 3}, {2.5, 0, 3.25}, {0, 6, 13}});
 }
 
 TEST_F(PcdIoTest, YawViewpointRotatesPoints) {
@@ -114,10 +105,7 @@ TEST_F(PcdIoTest, YawViewpointRotatesPoints) {
                                  "0 0 2\n");
   const PointCloudFrame cloud = readPointCloudPcd(path);
   EXPECT_EQ(cloud.origin_m, Eigen::Vector3d(10, 20, 30));
-  ASSERT_EQ(cloud.points_m.size(), 3u);
-  expectPoint(cloud.points_m[0], 10, 21, 30);
-  expectPoint(cloud.points_m[1], 9, 20, 30);
-  expectPoint(cloud.points_m[2], 10, 20, 32);
+  expectPoints(cloud, {{10, 21, 30}, {9, 20, 30}, {10, 20, 32}});
 }
 
 TEST_F(PcdIoTest, QuaternionWithinToleranceIsNormalised) {
@@ -127,8 +115,7 @@ TEST_F(PcdIoTest, QuaternionWithinToleranceIsNormalised) {
                          "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1.0005 0 0 0\nPOINTS 1\n"
                          "DATA ascii\n2 0 0\n");
   const PointCloudFrame cloud = readPointCloudPcd(path);
-  ASSERT_EQ(cloud.points_m.size(), 1u);
-  expectPoint(cloud.points_m[0], 2, 0, 0);
+  expectPoints(cloud, {{2, 0, 0}});
 }
 
 TEST_F(PcdIoTest, BinaryWithIntensityDropsNaN) {
@@ -149,9 +136,7 @@ TEST_F(PcdIoTest, BinaryWithIntensityDropsNaN) {
                     "00 00 80 BF  00 00 00 3F  00 00 80 40  FF"));  // (-1, 0.5, 4), 255
   const PointCloudFrame cloud = readPointCloudPcd(path);
   EXPECT_EQ(cloud.origin_m, Eigen::Vector3d::Zero());  // no VIEWPOINT
-  ASSERT_EQ(cloud.points_m.size(), 2u);
-  expectPoint(cloud.points_m[0], 1, 2, 3);
-  expectPoint(cloud.points_m[1], -1, 0.5, 4);
+  expectPoints(cloud, {{1, 2, 3}, {-1, 0.5, 4}});
 }
 
 TEST_F(PcdIoTest, BinaryDoublesOrganised) {
@@ -171,9 +156,7 @@ TEST_F(PcdIoTest, BinaryDoublesOrganised) {
                                          "CC DD  00 00 00 00 00 00 04 C0  00 00 00 00 00 00 F0 3F"
                                          "       00 00 00 00 00 00 00 40"));  // (-2.5, 1, 2)
   const PointCloudFrame cloud = readPointCloudPcd(path);
-  ASSERT_EQ(cloud.points_m.size(), 2u);
-  expectPoint(cloud.points_m[0], 1, 2, 3);
-  expectPoint(cloud.points_m[1], -2.5, 1, 2);
+  expectPoints(cloud, {{1, 2, 3}, {-2.5, 1, 2}});
 }
 
 TEST_F(PcdIoTest, BinaryCompressedLiterals) {
@@ -185,9 +168,7 @@ TEST_F(PcdIoTest, BinaryCompressedLiterals) {
                                    "0B  00 00 80 3F  00 00 80 BF  00 00 00 40"
                                    "0B  00 00 00 3F  00 00 40 40  00 00 80 40"));
   const PointCloudFrame cloud = readPointCloudPcd(path);
-  ASSERT_EQ(cloud.points_m.size(), 2u);
-  expectPoint(cloud.points_m[0], 1, 2, 3);
-  expectPoint(cloud.points_m[1], -1, 0.5, 4);
+  expectPoints(cloud, {{1, 2, 3}, {-1, 0.5, 4}});
 }
 
 TEST_F(PcdIoTest, BinaryCompressedBackReferences) {
@@ -202,11 +183,7 @@ TEST_F(PcdIoTest, BinaryCompressedBackReferences) {
                                    "03 00 00 00 40  C0 03  40 07"
                                    "0F 00 00 40 40  00 00 80 40  00 00 00 3F  00 00 80 BF"));
   const PointCloudFrame cloud = readPointCloudPcd(path);
-  ASSERT_EQ(cloud.points_m.size(), 4u);
-  expectPoint(cloud.points_m[0], 1, 2, 3);
-  expectPoint(cloud.points_m[1], 1, 2, 4);
-  expectPoint(cloud.points_m[2], 1, 2, 0.5);
-  expectPoint(cloud.points_m[3], 1, 2, -1);
+  expectPoints(cloud, {{1, 2, 3}, {1, 2, 4}, {1, 2, 0.5}, {1, 2, -1}});
 }
 
 TEST_F(PcdIoTest, WriteReadRoundTrip) {
