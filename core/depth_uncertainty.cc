@@ -64,28 +64,7 @@ Eigen::Matrix3d pairInformation(const Eigen::Vector3d& x, const Eigen::Vector3d&
   return pairInformation(x, c_i, c_k, DepthModel(sigma_img_px, focal_px, sigma_max_sq));
 }
 
-namespace {
-
-// A rank-one information whose along-the-ray variance is `along` (m^2), seen from c.
-RankOneInformation rankOneInformation(const Eigen::Vector3d& x, const Eigen::Vector3d& c, double along,
-                                      const DepthModel& m) {
-  RankOneInformation r;
-  double range = 0;
-  r.d = unitRay(x, c, &range);
-  const double lat = std::max(lateralVariance(range, m.sigma_img_px, m.focal_px), 1e-12);
-  r.across = 1.0 / std::min(lat, m.sigma_max_sq);
-  r.along = 1.0 / along;
-  return r;
-}
-
-}  // namespace
-
 Eigen::Matrix3d RankOneInformation::matrix() const { return directional(d, along, across); }
-
-RankOneInformation singleViewInformationParts(const Eigen::Vector3d& x, const Eigen::Vector3d& c,
-                                              const DepthModel& m) {
-  return rankOneInformation(x, c, m.sigma_max_sq, m);
-}
 
 Eigen::Matrix3d pairInformation(const Eigen::Vector3d& x, const Eigen::Vector3d& c_i,
                                 const Eigen::Vector3d& c_k, const DepthModel& m) {

@@ -48,8 +48,6 @@ struct RankOneInformation {
   double along = 1.0, across = 1.0;
   Eigen::Matrix3d matrix() const;
 };
-RankOneInformation singleViewInformationParts(const Eigen::Vector3d& x, const Eigen::Vector3d& c,
-                                              const DepthModel& m);
 
 // MODEL 4: first sight from c: sigma_max^2 along the ray, sigma_lat^2 across it.
 Eigen::Matrix3d singleViewCovariance(const Eigen::Vector3d& x, const Eigen::Vector3d& c,
@@ -86,6 +84,25 @@ inline double depthVarianceOf(const Eigen::Vector3d& xi, const Eigen::Vector3d& 
   return std::min(var, smax);
 }
 
+// 1 / sigma_lat^2 at squared range r2: sigma_lat^2 = r2 (sigma_img / f)^2, held in
+// [1e-12, sigma_max^2] m^2 (lateralVariance).
+inline double acrossInformation(double r2, const DepthModel& m) {
+  const double k = m.sigma_img_px / m.focal_px;
+  return 1.0 / std::min(std::max(r2 * (k * k), 1e-12), m.sigma_max_sq);
+}
+
+// The parts of an information seen along v = x - c (r2 = |v|^2) with `along` = 1 / sigma^2 on the
+// ray; d is +z when x is at c.
+inline RankOneInformation rankOneInformationOf(const Eigen::Vector3d& v, double r2, double along,
+                                               const DepthModel& m) {
+  RankOneInformation r;
+  r.along = along;
+  const double range = std::sqrt(r2);
+  if (range > 1e-12) r.d = v / range;
+  r.across = acrossInformation(r2, m);
+  return r;
+}
+
 }  // namespace detail
 
 // pairInformation(x, c_i, c_k, m) as its parts.
@@ -93,14 +110,14 @@ inline RankOneInformation pairInformationParts(const Eigen::Vector3d& x, const E
                                                const Eigen::Vector3d& c_k, const DepthModel& m) {
   const Eigen::Vector3d xi = x - c_i;
   const double xi2 = xi.squaredNorm();
-  RankOneInformation r;
-  r.along = 1.0 / std::max(detail::depthVarianceOf(xi, x - c_k, xi2, m), 1e-12);
-  const double range = std::sqrt(xi2);
-  if (range > 1e-12) r.d = xi / range;
-  const double s = range * m.sigma_img_px / m.focal_px;  // lateralVariance
-  const double lat = std::max(s * s, 1e-12);
-  r.across = 1.0 / std::min(lat, m.sigma_max_sq);
-  return r;
+  return detail::rankOneInformationOf(xi, xi2, 1.0 / std::max(detail::depthVarianceOf(xi, x - c_k, xi2, m), 1e-12), m);
+}
+
+// singleViewInformation(x, c, m) as its parts.
+inline RankOneInformation singleViewInformationParts(const Eigen::Vector3d& x, const Eigen::Vector3d& c,
+                                                     const DepthModel& m) {
+  const Eigen::Vector3d v = x - c;
+  return detail::rankOneInformationOf(v, v.squaredNorm(), 1.0 / m.sigma_max_sq, m);
 }
 
 }  // namespace vantage

@@ -70,10 +70,7 @@ inline Band bandOf(double p) { return p < 0.2 ? Band::Free : (p > 0.8 ? Band::Oc
 // has sigma_max^2 along the ray and sigma_lat^2 = (r sigma_img / f)^2 twice across it, so the
 // gain is ln(sigma_max^2 / sigma_lat^2). Takes r^2.
 inline double unknownVoxelGain(double range_sq_m2, const PolicyParams& p) {
-  const double k = p.depth.sigma_img_px / p.depth.focal_px;
-  double lat = range_sq_m2 * (k * k);
-  lat = std::min(std::max(lat, 1e-12), p.depth.sigma_max_sq);
-  return std::log(p.depth.sigma_max_sq / lat);
+  return std::log(p.depth.sigma_max_sq * acrossInformation(range_sq_m2, p.depth));
 }
 
 // MODEL 5: gain of fusing the best pair estimate of a new view c_k into an occupied voxel: the
@@ -99,10 +96,8 @@ inline double occupiedVoxelGainRankOne(const S& s, const Eigen::Vector3d& c_k, c
     if (!(best_det > det_a)) return 0.0;
     return 0.5 * std::log(best_det / det_a);
   }
-  // pairInformationParts for each stored view, without normalising the ray or inverting twice:
-  // d only enters as (q_j . xi)^2 / |xi|^2, and sigma_lat^2 = |xi|^2 (sigma_img / f)^2.
-  const double smax = p.depth.sigma_max_sq;
-  const double k_lat = (p.depth.sigma_img_px / p.depth.focal_px) * (p.depth.sigma_img_px / p.depth.focal_px);
+  // pairInformationParts for each stored view, without normalising the ray: d only enters as
+  // (q_j . xi)^2 / |xi|^2.
   const Eigen::Vector3d a = x - c_k;
   double best_det = 0.0;
   for (int k = 0; k < num_views; ++k) {
@@ -111,9 +106,8 @@ inline double occupiedVoxelGainRankOne(const S& s, const Eigen::Vector3d& c_k, c
     const double xi2 = xi.squaredNorm();
     double det;
     if (xi2 > 1e-24) {
-      const double lat = std::min(std::max(xi2 * k_lat, 1e-12), smax);
       const double along = 1.0 / std::max(depthVarianceOf(xi, a, xi2, p.depth), 1e-12);
-      det = rankOneCiMaxDeterminant(info, along, 1.0 / lat, xi, 1.0 / xi2);
+      det = rankOneCiMaxDeterminant(info, along, acrossInformation(xi2, p.depth), xi, 1.0 / xi2);
     } else {
       const RankOneInformation b = pairInformationParts(x, c_i, c_k, p.depth);
       det = rankOneCiMaxDeterminant(info, b.along, b.across, b.d);
