@@ -123,6 +123,40 @@ bool clipToBox(const Eigen::Vector3f& o, const Eigen::Vector3f& dir, float range
   return true;
 }
 
+// A rectangle of the image plane (camera x / z, y / z) that holds the camera image of a box; the
+// whole plane unless the box is all in front of the camera.
+struct ImageBounds {
+  double u0 = -1e300, u1 = 1e300, v0 = -1e300, v1 = 1e300;
+  // A camera-frame direction (z > 0) inside the rectangle.
+  bool contains(const Eigen::Vector3d& d) const {
+    return d.x() >= u0 * d.z() && d.x() <= u1 * d.z() && d.y() >= v0 * d.z() && d.y() <= v1 * d.z();
+  }
+};
+
+// The bounding rectangle of the images of the box's corners, seen from o with rotation R (world
+// from camera): the image of a box in front of the camera is the convex hull of its corners'
+// images, so a ray outside the rectangle misses the box. The margin is far above rounding.
+ImageBounds boxImageBounds(const Eigen::Matrix3d& R, const Eigen::Vector3d& o, const Eigen::Vector3d& lo,
+                           const Eigen::Vector3d& hi) {
+  ImageBounds b;
+  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+    const Eigen::Vector3d q = R.transpose() * (corner - o);
+    if (!(q.z() > 1e-3)) return b;  // a corner behind the camera: no bound
+    umin = std::min(umin, q.x() / q.z());
+    umax = std::max(umax, q.x() / q.z());
+    vmin = std::min(vmin, q.y() / q.z());
+    vmax = std::max(vmax, q.y() / q.z());
+  }
+  constexpr double kMargin = 1e-4;  // image-plane units (rad near the axis)
+  b.u0 = umin - kMargin;
+  b.u1 = umax + kMargin;
+  b.v0 = vmin - kMargin;
+  b.v1 = vmax + kMargin;
+  return b;
+}
+
 template <class Policy>
 double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vector<Eigen::Vector3d>& rays,
                       double r_max, const Pose& view, GainScratch& scratch) {
@@ -155,31 +189,12 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   // box (space outside the box adds nothing), which saves the steps of views outside the box.
   const Eigen::Vector3d lo = f.key_offset.cast<double>() * f.res;
   const Eigen::Vector3d hi = lo + Eigen::Vector3d(nx, ny, nz) * f.res;
-  // From a view inside the box every ray starts at the view. From outside, a ray outside the
-  // camera image of the box misses it: when the box is in front of the camera, that image lies in
-  // the bounding rectangle of its corners' images (with a margin far above rounding), and such
-  // rays are dropped without clipping them.
+  // From a view inside the box every ray starts at the view; from outside, rays outside the box's
+  // camera image are dropped before clipping.
   const bool inside = (o.cast<double>().array() >= lo.array()).all() && (o.cast<double>().array() <= hi.array()).all();
-  double u0 = -1e300, u1 = 1e300, v0 = -1e300, v1 = 1e300;
-  if (!inside) {
-    bool in_front = true;
-    double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
-    for (int c = 0; c < 8 && in_front; ++c) {
-      const Eigen::Vector3d corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
-      const Eigen::Vector3d q = R.transpose() * (corner - o.cast<double>());
-      in_front = q.z() > 1e-3;
-      umin = std::min(umin, q.x() / q.z());
-      umax = std::max(umax, q.x() / q.z());
-      vmin = std::min(vmin, q.y() / q.z());
-      vmax = std::max(vmax, q.y() / q.z());
-    }
-    if (in_front) {
-      constexpr double kMargin = 1e-4;  // in image-plane units (rad near the axis)
-      u0 = umin - kMargin, u1 = umax + kMargin, v0 = vmin - kMargin, v1 = vmax + kMargin;
-    }
-  }
+  const ImageBounds bounds = inside ? ImageBounds{} : boxImageBounds(R, o.cast<double>(), lo, hi);
   for (const auto& d : rays) {
-    if (d.x() < u0 * d.z() || d.x() > u1 * d.z() || d.y() < v0 * d.z() || d.y() > v1 * d.z()) continue;
+    if (!bounds.contains(d)) continue;
     const Eigen::Vector3f dir = (R * d).cast<float>();
     Eigen::Vector3f start = o;
     if (!inside && !clipToBox(o, dir, range, lo, hi, f.res, &start)) continue;  // the ray misses the box
