@@ -1,6 +1,5 @@
 #include "core/voxel_grid.h"
 
-#include <algorithm>
 #include <limits>
 
 
