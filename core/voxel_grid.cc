@@ -2,7 +2,6 @@
 
 #include <limits>
 
-
 #include "core/error.h"
 #include "core/rank_one_ci.h"
 
