@@ -13,41 +13,60 @@ void GainScratch::beginFrame(std::int64_t n) {
   visited.assign(static_cast<std::size_t>((n + 63) / 64), 0);  // no allocation once sized
 }
 
-const std::uint8_t* GainScratch::freeDistance(const VoxelGrid& g) {
-  if (free_distance_grid == g.instanceId() && free_distance_revision == g.stateRevision() &&
-      static_cast<std::int64_t>(free_distance.size()) == g.size())
-    return free_distance.data();
+const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g) {
+  const std::int64_t n = g.size();
+  if (octant_distance_grid == g.instanceId() && octant_distance_revision == g.stateRevision() &&
+      static_cast<std::int64_t>(octant_distance.size()) == 8 * n)
+    return octant_distance.data();
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  free_distance.resize(static_cast<std::size_t>(g.size()));
+  octant_distance.resize(static_cast<std::size_t>(8 * n));
   const std::uint8_t* st = g.stateArray().data();
-  std::uint8_t* d = free_distance.data();
-  for (std::int64_t i = 0; i < g.size(); ++i)
-    d[i] = st[i] == static_cast<std::uint8_t>(VoxelState::Free) ? 255 : 0;
-  // Two-pass chamfer with unit weights over the 26-neighbourhood: exact Chebyshev distance.
-  auto pass = [&](int sgn) {
-    const int z0 = sgn > 0 ? 0 : nz - 1, y0 = sgn > 0 ? 0 : ny - 1, x0 = sgn > 0 ? 0 : nx - 1;
-    for (int z = z0; z >= 0 && z < nz; z += sgn)
-      for (int y = y0; y >= 0 && y < ny; y += sgn)
-        for (int x = x0; x >= 0 && x < nx; x += sgn) {
-          const std::int64_t i = g.index(x, y, z);
-          int best = d[i];
-          if (best == 0) continue;
-          for (int dz = -1; dz <= 0; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-              for (int dx = -1; dx <= 1; ++dx) {
-                if (dz == 0 && (dy > 0 || (dy == 0 && dx >= 0))) continue;  // causal half only
-                const int xx = x + sgn * dx, yy = y + sgn * dy, zz = z + sgn * dz;
-                if (xx < 0 || yy < 0 || zz < 0 || xx >= nx || yy >= ny || zz >= nz) continue;
-                best = std::min(best, d[g.index(xx, yy, zz)] + 1);
-              }
-          d[i] = static_cast<std::uint8_t>(best);
+  constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::Free);
+  for (int o = 0; o < 8; ++o) {
+    const int sx = (o & 1) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 4) ? -1 : 1;
+    std::uint8_t* e = octant_distance.data() + o * n;
+    // E(v) = 1 + min of E over the 7 voxels v + (a sx, b sy, c sz), a, b, c in {0, 1} not all 0
+    // (outside the grid: no bound), so v's neighbours towards the octant come first.
+    for (int zc = 0; zc < nz; ++zc) {
+      const int z = sz > 0 ? nz - 1 - zc : zc;
+      const bool hz = z + sz >= 0 && z + sz < nz;
+      for (int yc = 0; yc < ny; ++yc) {
+        const int y = sy > 0 ? ny - 1 - yc : yc;
+        const bool hy = y + sy >= 0 && y + sy < ny;
+        const std::uint8_t* s_row = st + g.index(0, y, z);
+        std::uint8_t* row = e + g.index(0, y, z);
+        const std::uint8_t* ry = hy ? e + g.index(0, y + sy, z) : nullptr;
+        const std::uint8_t* rz = hz ? e + g.index(0, y, z + sz) : nullptr;
+        const std::uint8_t* ryz = hy && hz ? e + g.index(0, y + sy, z + sz) : nullptr;
+        for (int xc = 0; xc < nx; ++xc) {
+          const int x = sx > 0 ? nx - 1 - xc : xc;
+          if (s_row[x] != kFree) {
+            row[x] = 0;
+            continue;
+          }
+          const bool hx = x + sx >= 0 && x + sx < nx;
+          int m = 254;
+          if (hx) m = std::min<int>(m, row[x + sx]);
+          if (ry) {
+            m = std::min<int>(m, ry[x]);
+            if (hx) m = std::min<int>(m, ry[x + sx]);
+          }
+          if (rz) {
+            m = std::min<int>(m, rz[x]);
+            if (hx) m = std::min<int>(m, rz[x + sx]);
+          }
+          if (ryz) {
+            m = std::min<int>(m, ryz[x]);
+            if (hx) m = std::min<int>(m, ryz[x + sx]);
+          }
+          row[x] = static_cast<std::uint8_t>(m + 1);
         }
-  };
-  pass(+1);
-  pass(-1);
-  free_distance_grid = g.instanceId();
-  free_distance_revision = g.stateRevision();
-  return free_distance.data();
+      }
+    }
+  }
+  octant_distance_grid = g.instanceId();
+  octant_distance_revision = g.stateRevision();
+  return octant_distance.data();
 }
 
 std::vector<Eigen::Vector3d> gainRayDirections(int rays_per_axis, double fov_deg) {
@@ -100,27 +119,23 @@ struct DenseSample {
   }
 };
 
-// Clips the ray o + t dir, t in [0, range], to the box [lo, hi]; false when it misses the box.
-// Otherwise `start` is one voxel before the entry point (or o inside the box): walking from there
-// meets the same voxels inside the box as walking from o.
-bool clipToBox(const Eigen::Vector3f& o, const Eigen::Vector3f& dir, float range, const Eigen::Vector3d& lo,
-               const Eigen::Vector3d& hi, double res, Eigen::Vector3f* start) {
+// The part [t0, t1] of the ray o + t dir, t in [0, range], inside the box [lo, hi]; false when it
+// misses the box. inv holds dir's reciprocals.
+bool clipToBox(const Eigen::Vector3f& o, const Eigen::Vector3f& dir, const double inv[3], double range,
+               const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double* t0_out) {
   double t0 = 0.0, t1 = range;
   for (int a = 0; a < 3; ++a) {
-    const double oa = o[a], da = dir[a];
-    if (std::abs(da) < 1e-12) {
+    const double oa = o[a];
+    if (dir[a] == 0.0f) {
       if (oa < lo[a] || oa > hi[a]) return false;
       continue;
     }
-    const double inv = 1.0 / da;
-    const double ta = (lo[a] - oa) * inv, tb = (hi[a] - oa) * inv;
+    const double ta = (lo[a] - oa) * inv[a], tb = (hi[a] - oa) * inv[a];
     t0 = std::max(t0, std::min(ta, tb));
     t1 = std::min(t1, std::max(ta, tb));
   }
-  if (t0 > t1) return false;
-  const double t_start = std::max(0.0, t0 - res);
-  *start = t_start > 0 ? Eigen::Vector3f(o + dir * static_cast<float>(t_start)) : o;
-  return true;
+  *t0_out = t0;
+  return t0 <= t1;
 }
 
 // A rectangle of the image plane (camera x / z, y / z) that holds the camera image of a box; the
@@ -173,7 +188,7 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   std::int64_t steps = 0;
   // The paper's gain skips free space (the same voxels reach the policy, in fewer steps).
   constexpr bool kSkipFree = std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value;
-  const std::uint8_t* free_distance = kSkipFree ? scratch.freeDistance(g) : nullptr;
+  const std::uint8_t* octant_fields = kSkipFree ? scratch.octantDistance(g) : nullptr;
   const int origin_key[3] = {f.keyOf(o.x()), f.keyOf(o.y()), f.keyOf(o.z())};  // shared by unclipped rays
   detail::SkippingWalk walk;
   {
@@ -196,13 +211,16 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   for (const auto& d : rays) {
     if (!bounds.contains(d)) continue;
     const Eigen::Vector3f dir = (R * d).cast<float>();
-    Eigen::Vector3f start = o;
-    if (!inside && !clipToBox(o, dir, range, lo, hi, f.res, &start)) continue;  // the ray misses the box
+    const double inv[3] = {1.0 / static_cast<double>(dir.x()), 1.0 / static_cast<double>(dir.y()),
+                           1.0 / static_cast<double>(dir.z())};
+    double t_from = 0.0;
+    if (!inside && !clipToBox(o, dir, inv, static_cast<double>(range), lo, hi, &t_from)) continue;  // the ray misses the box
     typename Policy::Ray ray;
     policy.beginRay(ray);
-    const Eigen::Vector3f end = o + dir * range;
     if constexpr (kSkipFree) {
-      if (walk.start(f, start, end, start == o ? origin_key : nullptr)) {
+      if (walk.startUnit(f, o, origin_key, dir, inv, t_from, static_cast<double>(range))) {
+        const int octant = (walk.r.step[0] < 0 ? 1 : 0) | (walk.r.step[1] < 0 ? 2 : 0) | (walk.r.step[2] < 0 ? 4 : 0);
+        const std::uint8_t* free_distance = octant_fields + octant * g.size();
         const auto non_free = [&](std::int64_t i, const int* key) {
           s.i = i;
           s.st = static_cast<VoxelState>(state[i]);
@@ -215,6 +233,10 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
         }
       }
     } else {
+      // From one voxel before the entry point (or o): the same voxels inside the box as from o.
+      const double t_start = std::max(0.0, t_from - f.res);
+      const Eigen::Vector3f start = t_start > 0 ? Eigen::Vector3f(o + dir * static_cast<float>(t_start)) : o;
+      const Eigen::Vector3f end = o + dir * range;
       bool entered = false;
       detail::walkOctoRay(f, start, end, [&](int kx, int ky, int kz) {
         const int ix = kx - ox, iy = ky - oy, iz = kz - oz;

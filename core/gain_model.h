@@ -25,12 +25,14 @@ struct GainScratch {
   std::int64_t voxel_steps = 0;  // voxels fed to the gain logic since construction (statistics)
   // Starts a frame over n voxels: clears the visited bits.
   void beginFrame(std::int64_t n);
-  // Chebyshev distance (voxels, capped at 255) from each voxel to the nearest non-free voxel of
-  // `grid` (0 for non-free), recomputed when the grid object or its states changed. The paper's
-  // gain uses it to skip free space (same value, fewer steps).
-  const std::uint8_t* freeDistance(const VoxelGrid& grid);
-  std::vector<std::uint8_t> free_distance;
-  std::uint64_t free_distance_grid = 0, free_distance_revision = 0;
+  // The free-space fields of `grid`, one per octant of ray directions (8 x n bytes; octant o =
+  // (sx < 0) + 2 (sy < 0) + 4 (sz < 0)): for each voxel v, 0 if it is not free, otherwise the
+  // largest E <= 255 such that the cube of E^3 voxels v + (i sx, j sy, k sz), 0 <= i, j, k < E, is
+  // free (voxels outside the grid count as free). Recomputed when the grid object or its states
+  // changed. The paper's gain uses them to skip free space (same value, fewer steps).
+  const std::uint8_t* octantDistance(const VoxelGrid& grid);
+  std::vector<std::uint8_t> octant_distance;
+  std::uint64_t octant_distance_grid = 0, octant_distance_revision = 0;
 };
 
 class GainModel {

@@ -4,6 +4,7 @@
 // float/double arithmetic, so that the dense grid and an OcTree visit the very same voxels.
 // Keys are "world keys" floor(coordinate / s) in a frame given by DdaFrame.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -34,7 +35,13 @@ struct DdaFrame {
       shift_m = g.origin();
     }
   }
-  int keyOf(float c) const { return static_cast<int>(std::floor(res_factor * static_cast<double>(c))); }
+  // floor(c / s) as OcTree::coordToKey computes it; the floor without a library call (equal for
+  // every value in int range).
+  int keyOf(float c) const {
+    const double x = res_factor * static_cast<double>(c);
+    const int k = static_cast<int>(x);
+    return k - static_cast<int>(x < static_cast<double>(k));
+  }
   double keyToCoord(int k) const { return (static_cast<double>(k) + 0.5) * res; }
   Eigen::Vector3f toFrame(const Eigen::Vector3d& p) const { return (p - shift_m).cast<float>(); }
   // World-frame centre of a world key (same arithmetic as OcTree::keyToCoord, plus the shift).
@@ -125,10 +132,12 @@ inline bool walkOctoRay(const DdaFrame& f, const Eigen::Vector3f& origin, const 
 }
 
 // The walk of walkOctoRay restricted to a dense grid of n[0] x n[1] x n[2] voxels whose key 0 is
-// world key `offset`, with free-space skipping. `free_distance[i]` is 0 for a non-free voxel and
-// otherwise its Chebyshev distance D (voxels) to the nearest non-free one: free voxels are passed
-// over without a call, and from a voxel with D >= 2 the walk jumps over the block of voxels
-// within D - 1 of it (all free) in one step. The walk starts where the ray enters the grid and
+// world key `offset`, with free-space skipping. `free_distance` is the ray's octant field
+// (GainScratch::octantDistance): free_distance[i] is 0 for a non-free voxel and otherwise the
+// edge D (voxels) of the largest free cube that has voxel i at its corner and extends in the
+// ray's direction of travel on every axis. Free voxels are passed over without a call, and from a
+// voxel with D >= 2 the walk jumps over that cube in one step: a ray that moves away from a wall
+// or the ground is not held back by it. The walk starts where the ray enters the grid and
 // stops where it leaves it. The voxel sequence is computeRayKeys' with the free voxels of the
 // jumps left out, except where a jump's face count and the step-by-step sums of t_delta round
 // differently at a tie between two axes.
@@ -175,6 +184,46 @@ struct SkippingWalk {
     i = indexOf();
     return true;
   }
+  // The same for the ray o + t dir, t in [t_from, len], dir a unit vector and inv its reciprocals
+  // (any value where dir is 0): the walk starts at the voxel of the point at t_from (o_key, the
+  // key of o, when t_from is 0; otherwise that voxel clamped into the grid, for a t_from where the
+  // ray enters it). The ray parameter is the distance from o, so a frame's rays share o and its
+  // key, and a ray costs no division but its reciprocals. The voxels met are computeRayKeys'(o,
+  // o + len dir) ones inside the grid, up to rounding at ties (this walk normalises no vector).
+  bool startUnit(const DdaFrame& f, const Eigen::Vector3f& o, const int o_key[3], const Eigen::Vector3f& dir,
+                 const double inv[3], double t_from, double len) {
+    const Eigen::Vector3f end = o + dir * static_cast<float>(len);
+    r.key_end[0] = f.keyOf(end.x());
+    r.key_end[1] = f.keyOf(end.y());
+    r.key_end[2] = f.keyOf(end.z());
+    if (t_from > 0.0) {
+      const Eigen::Vector3f p = o + dir * static_cast<float>(t_from);
+      for (int a = 0; a < 3; ++a) r.key[a] = std::clamp(f.keyOf(p[a]), offset[a], offset[a] + n[a] - 1);
+    } else {
+      for (int a = 0; a < 3; ++a) r.key[a] = o_key[a];
+    }
+    if (r.atEnd()) return false;
+    for (int a = 0; a < 3; ++a) {
+      r.dir[a] = dir[a];
+      r.step[a] = dir[a] > 0.0f ? 1 : (dir[a] < 0.0f ? -1 : 0);
+      if (r.step[a] != 0) {
+        const double border = f.keyToCoord(r.key[a]) + r.step[a] * 0.5 * f.res;
+        r.t_max[a] = (border - static_cast<double>(o[a])) * inv[a];
+        r.t_delta[a] = f.res * std::fabs(inv[a]);
+      } else {
+        r.t_max[a] = std::numeric_limits<double>::max();
+        r.t_delta[a] = std::numeric_limits<double>::max();
+      }
+      index_step[a] = r.step[a] * stride[a];
+      faces_per_m[a] = std::fabs(static_cast<double>(dir[a])) * f.res_factor;
+    }
+    r.len = len;
+    t_enter = t_from;
+    while (!inside())  // not yet in the grid (o on the grid's far faces)
+      if (r.next(&t_enter) < 0) return false;
+    i = indexOf();
+    return true;
+  }
   // Handles the current voxel and moves on; false when the ray is over (stopped, left the grid,
   // or reached its end).
   template <class NonFree>
@@ -184,10 +233,11 @@ struct SkippingWalk {
     if (d == 0) {
       if (!non_free(i, static_cast<const int*>(r.key))) return false;
     } else if (d >= 2) {
-      // Every voxel within Chebyshev distance d - 1 of this one is free: jump to the voxel the ray
-      // enters when it leaves that block, crossing its (d - 1)-th face along some axis a* (the
-      // DDA's own tie rule picks a*). The faces of the other axes crossed strictly before are
-      // counted, so that the jump lands where the step-by-step walk would.
+      // The voxels up to d - 1 ahead of this one on every axis are free, and the ray only moves
+      // ahead: jump to the voxel it enters when it leaves that cube, crossing its (d - 1)-th face
+      // ahead along some axis a* (the DDA's own tie rule picks a*). The faces of the other axes
+      // crossed strictly before are counted, so that the jump lands where the step-by-step walk
+      // would.
       const double reach = d - 1;
       const double e0 = r.t_max[0] + reach * r.t_delta[0], e1 = r.t_max[1] + reach * r.t_delta[1],
                    e2 = r.t_max[2] + reach * r.t_delta[2];

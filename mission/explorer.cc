@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -179,12 +180,15 @@ struct Explorer::Impl {
   void score(std::vector<Scored>& cands, const geometry::ClearanceField& field, bool time_cost_active) {
     const int n = static_cast<int>(cands.size());
     const int workers = std::max(1, std::min(threads, n));
-    auto work = [&](int w) {
+    std::atomic<int> next{0};
+    auto work = [&] {
       geometry::PathPlanner planner(field, area, planning_bounds, config.paths, clearance(),
                                     config.mission.seed);
       GainScratch scratch;
       std::vector<Pose> views;
-      for (int i = w; i < n; i += workers) {
+      // Candidates are handed out one at a time (their paths differ in length); a candidate's
+      // score does not depend on the thread or on the order (the planner seeds each query itself).
+      for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
         Scored& c = cands[i];
         geometry::PathResult pr;
         if (c.is_home) {
@@ -228,8 +232,8 @@ struct Explorer::Impl {
       }
     };
     std::vector<std::thread> pool;
-    for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
-    work(0);
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
     for (auto& th : pool) th.join();
 
     if (gain_model->isBaseline()) {  // MODEL 9: gain normalised over the candidates, no cost

@@ -1,6 +1,8 @@
 #include "core/gain_model.h"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -110,6 +112,108 @@ TEST(GainModel, UnknownGainPerClassEqualsAPlainSum) {
   }
   EXPECT_GE(deep, 30);
   EXPECT_NEAR(fast, plain, 1e-9 * plain);
+}
+
+// A grid of 0.5 m voxels (min corner a multiple of s) of the given size in m with random states: a
+// share `free` of the voxels free, the rest half occupied, half unknown.
+VoxelGrid randomStateGrid(std::uint32_t seed, const Eigen::Vector3d& size_m, double free) {
+  Box b;
+  b.min_m = Eigen::Vector3d(-2.0, 1.0, 0.0);
+  b.max_m = b.min_m + size_m;
+  VoxelGrid g(b, MapOptions{});
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const double x = u(rng);
+    if (x < free) g.setLogOdds(i, -2.0f);                    // free
+    else if (x < 0.5 * (1.0 + free)) g.setLogOdds(i, 2.0f);  // occupied; the rest stays unknown
+  }
+  return g;
+}
+
+// The octant fields against their definition, by brute force: the largest free cube with the
+// voxel at its corner, growing towards the octant (voxels outside the grid are free).
+TEST(GainScratch, OctantFieldsAreTheLargestFreeCubes) {
+  const VoxelGrid g = randomStateGrid(7, {4.5, 3.5, 3.0}, 0.7);  // 9 x 7 x 6 voxels
+  GainScratch scratch;
+  const std::uint8_t* fields = scratch.octantDistance(g);
+  const int n[3] = {g.nx(), g.ny(), g.nz()};
+  const int longest = *std::max_element(n, n + 3);
+  int nonzero = 0, grown = 0;
+  for (int o = 0; o < 8; ++o) {
+    const int s[3] = {(o & 1) ? -1 : 1, (o & 2) ? -1 : 1, (o & 4) ? -1 : 1};
+    for (int z = 0; z < n[2]; ++z)
+      for (int y = 0; y < n[1]; ++y)
+        for (int x = 0; x < n[0]; ++x) {
+          auto cubeFree = [&](int e) {
+            for (int k = 0; k < e; ++k)
+              for (int j = 0; j < e; ++j)
+                for (int i = 0; i < e; ++i) {
+                  const Eigen::Vector3i v(x + s[0] * i, y + s[1] * j, z + s[2] * k);
+                  if (g.inside(v) && g.state(g.index(v.x(), v.y(), v.z())) != VoxelState::Free) return false;
+                }
+            return true;
+          };
+          int e = 0;
+          while (e < longest && cubeFree(e + 1)) ++e;
+          if (e == longest) e = 255;  // the cube covers the grid's whole octant: no bound
+          const int got = fields[o * g.size() + g.index(x, y, z)];
+          ASSERT_EQ(got, e) << "octant " << o << " voxel " << x << "," << y << "," << z;
+          nonzero += e > 0;
+          grown += e > 1 && e < 255;
+        }
+  }
+  EXPECT_GT(nonzero, 1000);  // the check is not vacuous: free voxels, and cubes larger than one
+  EXPECT_GT(grown, 100);
+}
+
+// The skipping walk meets the non-free voxels of computeRayKeys' walk, in its order, up to where
+// the ray leaves the grid: random rays from inside and outside a sparse grid, octant fields as jumps.
+TEST(SkippingWalk, MeetsTheNonFreeVoxelsOfTheFullWalk) {
+  const Eigen::Vector3d size_m(10.0, 8.0, 6.0);
+  const VoxelGrid g = randomStateGrid(11, size_m, 0.97);
+  GainScratch scratch;
+  const std::uint8_t* fields = scratch.octantDistance(g);
+  const detail::DdaFrame f(g);
+  detail::SkippingWalk walk;
+  const int offset[3] = {f.key_offset.x(), f.key_offset.y(), f.key_offset.z()}, n[3] = {g.nx(), g.ny(), g.nz()};
+  walk.setGrid(offset, n);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const Eigen::Vector3f centre = f.toFrame(g.origin() + 0.5 * size_m);
+  int compared = 0;
+  std::int64_t steps = 0, full_steps = 0;
+  for (int k = 0; k < 8000; ++k) {
+    const float spread = k % 2 == 0 ? 3.0f : 12.0f;  // even: from inside the grid; odd: mostly outside
+    const Eigen::Vector3f from = centre + spread * Eigen::Vector3f(u(rng), u(rng), u(rng));
+    const Eigen::Vector3f end = from + 20.0f * Eigen::Vector3f(u(rng), u(rng), u(rng));
+    std::vector<std::int64_t> expected;
+    bool entered = false;
+    detail::walkOctoRay(f, from, end, [&](int kx, int ky, int kz) {
+      const Eigen::Vector3i key = Eigen::Vector3i(kx, ky, kz) - f.key_offset;
+      if (!g.inside(key)) return !entered;  // before the grid: go on; after it: stop
+      entered = true;
+      ++full_steps;
+      const std::int64_t i = g.index(key.x(), key.y(), key.z());
+      if (g.state(i) != VoxelState::Free) expected.push_back(i);
+      return true;
+    });
+    std::vector<std::int64_t> met;
+    if (walk.start(f, from, end)) {
+      const int octant = (walk.r.step[0] < 0 ? 1 : 0) | (walk.r.step[1] < 0 ? 2 : 0) | (walk.r.step[2] < 0 ? 4 : 0);
+      const std::uint8_t* field = fields + octant * g.size();
+      while (walk.step(field, steps, [&](std::int64_t i, const int* key) {
+        EXPECT_EQ(i, g.index(key[0] - offset[0], key[1] - offset[1], key[2] - offset[2]));
+        met.push_back(i);
+        return true;
+      })) {
+      }
+    }
+    ASSERT_EQ(met, expected) << "ray " << k;
+    compared += static_cast<int>(expected.size());
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_LT(steps, full_steps / 2) << full_steps;  // the jumps skipped voxels
 }
 
 TEST(GainModel, VoxelCountsOncePerFrame) {
