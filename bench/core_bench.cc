@@ -83,6 +83,19 @@ void BM_FrameGain(benchmark::State& state) {
 }
 BENCHMARK(BM_FrameGain)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// The octant free-space fields of the gain's walk, rebuilt once per map change (per decision and
+// scoring thread).
+void BM_OctantFields(benchmark::State& state) {
+  const VoxelGrid& grid = benchState();
+  GainScratch scratch;
+  for (auto _ : state) {
+    scratch.octant_distance_revision = ~std::uint64_t{0};  // force the rebuild
+    benchmark::DoNotOptimize(scratch.octantDistance(grid));
+  }
+  state.counters["voxels"] = static_cast<double>(grid.size());
+}
+BENCHMARK(BM_OctantFields)->Unit(benchmark::kMillisecond);
+
 // Both engines timed in one loop on identical rays and map; the counter is the ratio.
 void BM_FrameGainSpeedup(benchmark::State& state) {
   CoreTimingOptions o;

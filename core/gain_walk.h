@@ -93,11 +93,10 @@ struct DdaRay {
     return true;
   }
   bool atEnd() const { return key[0] == key_end[0] && key[1] == key_end[1] && key[2] == key_end[2]; }
-  // Steps to the next voxel; returns its axis, or -1 when the ray is over. `t_enter` (optional)
-  // receives the ray parameter where the new voxel is entered. The axis is applied through masks,
-  // never as an array index, so the state can live in registers (as fast as the branchy form of
-  // computeRayKeys here, measured: docs/performance.md).
-  int next(double* t_enter = nullptr) {
+  // Steps to the next voxel; returns its axis, or -1 when the ray is over. The axis is applied
+  // through masks, never as an array index, so the state can live in registers (as fast as the
+  // branchy form of computeRayKeys here, measured: docs/performance.md).
+  int next() {
     const double t0 = t_max[0], t1 = t_max[1], t2 = t_max[2];
     const bool x_first = t0 < t1;                  // computeRayKeys: x if t0 < t1, else y ...
     const double t01 = x_first ? t0 : t1;
@@ -107,7 +106,6 @@ struct DdaRay {
     key[0] += step[0] & -m0;
     key[1] += step[1] & -m1;
     key[2] += step[2] & -m2;
-    if (t_enter != nullptr) *t_enter = std::min(t01, t2);
     const double n0 = t0 + t_delta[0], n1 = t1 + t_delta[1], n2 = t2 + t_delta[2];
     t_max[0] = m0 ? n0 : t0;  // only the chosen axis moves
     t_max[1] = m1 ? n1 : t1;
@@ -151,7 +149,6 @@ struct SkippingWalk {
   std::int64_t stride[3] = {1, 1, 1}, index_step[3] = {0, 0, 0};
   double faces_per_m[3] = {0, 0, 0};  // 1 / t_delta
   int offset[3] = {0, 0, 0}, n[3] = {0, 0, 0};
-  double t_enter = 0.0;
 
   bool inside() const {
     return (static_cast<unsigned>(r.key[0] - offset[0]) < static_cast<unsigned>(n[0])) &
@@ -178,9 +175,8 @@ struct SkippingWalk {
       index_step[a] = r.step[a] * stride[a];
       faces_per_m[a] = std::fabs(static_cast<double>(r.dir[a])) * f.res_factor;
     }
-    t_enter = 0.0;
     while (!inside())  // not yet in the grid
-      if (r.next(&t_enter) < 0) return false;
+      if (r.next() < 0) return false;
     i = indexOf();
     return true;
   }
@@ -218,9 +214,8 @@ struct SkippingWalk {
       faces_per_m[a] = std::fabs(static_cast<double>(dir[a])) * f.res_factor;
     }
     r.len = len;
-    t_enter = t_from;
     while (!inside())  // not yet in the grid (o on the grid's far faces)
-      if (r.next(&t_enter) < 0) return false;
+      if (r.next() < 0) return false;
     i = indexOf();
     return true;
   }
@@ -254,11 +249,10 @@ struct SkippingWalk {
         r.t_max[a] += c * r.t_delta[a];
         i += c * index_step[a];
       }
-      t_enter = t_exit;
       if (r.atEnd() || std::min(std::min(r.t_max[0], r.t_max[1]), r.t_max[2]) > r.len || !inside()) return false;
       return true;
     }
-    const int dim = r.next(&t_enter);
+    const int dim = r.next();
     if (dim < 0 || !inside()) return false;  // over, or left the grid
     i += index_step[dim];
     return true;
