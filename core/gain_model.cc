@@ -219,8 +219,7 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
     policy.beginRay(ray);
     if constexpr (kSkipFree) {
       if (walk.startUnit(f, o, origin_key, dir, inv, t_from, static_cast<double>(range))) {
-        const int octant = (walk.r.step[0] < 0 ? 1 : 0) | (walk.r.step[1] < 0 ? 2 : 0) | (walk.r.step[2] < 0 ? 4 : 0);
-        const std::uint8_t* free_distance = octant_fields + octant * g.size();
+        const std::uint8_t* free_distance = octant_fields + walk.octant() * g.size();
         const auto non_free = [&](std::int64_t i, const int* key) {
           s.i = i;
           s.st = static_cast<VoxelState>(state[i]);

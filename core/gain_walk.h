@@ -140,9 +140,10 @@ inline bool walkOctoRay(const DdaFrame& f, const Eigen::Vector3f& origin, const 
 // jumps left out, except where a jump's face count and the step-by-step sums of t_delta round
 // differently at a tie between two axes.
 //
-// Use: setGrid() once, then per ray start() and step() until it returns false. step() calls
-// non_free(i, key) for each non-free voxel (i its linear index, key its world key; false stops
-// the ray) and counts in `steps` the voxels met inside the grid (a jump counts one).
+// Use: setGrid() once, then per ray startUnit() and step() with the field of octant() until step()
+// returns false. step() calls non_free(i, key) for each non-free voxel (i its linear index, key its
+// world key; false stops the ray) and counts in `steps` the voxels met inside the grid (a jump
+// counts one).
 struct SkippingWalk {
   DdaRay r;
   std::int64_t i = 0;
@@ -155,6 +156,8 @@ struct SkippingWalk {
            (static_cast<unsigned>(r.key[1] - offset[1]) < static_cast<unsigned>(n[1])) &
            (static_cast<unsigned>(r.key[2] - offset[2]) < static_cast<unsigned>(n[2]));
   }
+  // The ray's octant of directions, as GainScratch::octantDistance numbers them.
+  int octant() const { return (r.step[0] < 0 ? 1 : 0) | (r.step[1] < 0 ? 2 : 0) | (r.step[2] < 0 ? 4 : 0); }
   std::int64_t indexOf() const {
     return (r.key[0] - offset[0]) + stride[1] * (r.key[1] - offset[1]) + stride[2] * (r.key[2] - offset[2]);
   }
@@ -166,22 +169,9 @@ struct SkippingWalk {
     stride[1] = n[0];
     stride[2] = static_cast<std::int64_t>(n[0]) * n[1];
   }
-  // Returns false when the ray never reaches a voxel of the grid. `from_key` (optional) is the key
-  // of `from`.
-  bool start(const DdaFrame& f, const Eigen::Vector3f& from, const Eigen::Vector3f& end,
-             const int* from_key = nullptr) {
-    if (!(from_key != nullptr ? r.init(f, from, from_key, end) : r.init(f, from, end))) return false;
-    for (int a = 0; a < 3; ++a) {
-      index_step[a] = r.step[a] * stride[a];
-      faces_per_m[a] = std::fabs(static_cast<double>(r.dir[a])) * f.res_factor;
-    }
-    while (!inside())  // not yet in the grid
-      if (r.next() < 0) return false;
-    i = indexOf();
-    return true;
-  }
-  // The same for the ray o + t dir, t in [t_from, len], dir a unit vector and inv its reciprocals
-  // (any value where dir is 0): the walk starts at the voxel of the point at t_from (o_key, the
+  // Starts the ray o + t dir, t in [t_from, len], dir a unit vector and inv its reciprocals (any
+  // value where dir is 0); false when it never reaches a voxel of the grid. The walk starts at the
+  // voxel of the point at t_from (o_key, the
   // key of o, when t_from is 0; otherwise that voxel clamped into the grid, for a t_from where the
   // ray enters it). The ray parameter is the distance from o, so a frame's rays share o and its
   // key, and a ray costs no division but its reciprocals. The voxels met are computeRayKeys'(o,

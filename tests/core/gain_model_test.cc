@@ -168,8 +168,7 @@ TEST(GainScratch, OctantFieldsAreTheLargestFreeCubes) {
 }
 
 // The skipping walk meets the non-free voxels of computeRayKeys' walk, in its order, up to where
-// the ray leaves the grid: random rays from inside and outside a sparse grid, octant fields as jumps,
-// either start of the walk.
+// the ray leaves the grid: random rays from inside and outside a sparse grid, octant fields as jumps.
 TEST(SkippingWalk, MeetsTheNonFreeVoxelsOfTheFullWalk) {
   const Eigen::Vector3d size_m(10.0, 8.0, 6.0);
   const VoxelGrid g = randomStateGrid(11, size_m, 0.97);
@@ -199,44 +198,33 @@ TEST(SkippingWalk, MeetsTheNonFreeVoxelsOfTheFullWalk) {
       if (g.state(i) != VoxelState::Free) expected.push_back(i);
       return true;
     });
-    // The walk along from + t dir, started both ways: from the two points (start), and from the
-    // unit direction at the grid's entry parameter (startUnit, the gain engine's).
-    auto walkFrom = [&](bool unit) {
-      std::vector<std::int64_t> met;
-      bool started = false;
-      if (!unit) {
-        started = walk.start(f, from, end);
-      } else {
-        const Eigen::Vector3f dir = (end - from).normalized();
-        const double inv[3] = {1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z()};
-        const int from_key[3] = {f.keyOf(from.x()), f.keyOf(from.y()), f.keyOf(from.z())};
-        double t0 = 0.0, t1 = (end - from).norm();  // slab test against the grid's box
-        for (int a = 0; a < 3; ++a) {
-          const double lo = offset[a] * f.res, hi = (offset[a] + n[a]) * f.res;
-          const double ta = (lo - from[a]) * inv[a], tb = (hi - from[a]) * inv[a];
-          t0 = std::max(t0, std::min(ta, tb));
-          t1 = std::min(t1, std::max(ta, tb));
-        }
-        started = t0 <= t1 && walk.startUnit(f, from, from_key, dir, inv, t0, (end - from).norm());
+    // The walk along from + t dir, started at the grid's entry parameter (or at `from` when it
+    // is inside the grid), as the gain engine starts it.
+    std::vector<std::int64_t> met;
+    const Eigen::Vector3f dir = (end - from).normalized();
+    const double inv[3] = {1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z()};
+    const int from_key[3] = {f.keyOf(from.x()), f.keyOf(from.y()), f.keyOf(from.z())};
+    double t0 = 0.0, t1 = (end - from).norm();  // slab test against the grid's box
+    for (int a = 0; a < 3; ++a) {
+      const double lo = offset[a] * f.res, hi = (offset[a] + n[a]) * f.res;
+      const double ta = (lo - from[a]) * inv[a], tb = (hi - from[a]) * inv[a];
+      t0 = std::max(t0, std::min(ta, tb));
+      t1 = std::min(t1, std::max(ta, tb));
+    }
+    if (t0 <= t1 && walk.startUnit(f, from, from_key, dir, inv, t0, (end - from).norm())) {
+      const std::uint8_t* field = fields + walk.octant() * g.size();
+      while (walk.step(field, steps, [&](std::int64_t i, const int* key) {
+        EXPECT_EQ(i, g.index(key[0] - offset[0], key[1] - offset[1], key[2] - offset[2]));
+        met.push_back(i);
+        return true;
+      })) {
       }
-      if (started) {
-        const int octant = (walk.r.step[0] < 0 ? 1 : 0) | (walk.r.step[1] < 0 ? 2 : 0) | (walk.r.step[2] < 0 ? 4 : 0);
-        const std::uint8_t* field = fields + octant * g.size();
-        while (walk.step(field, steps, [&](std::int64_t i, const int* key) {
-          EXPECT_EQ(i, g.index(key[0] - offset[0], key[1] - offset[1], key[2] - offset[2]));
-          met.push_back(i);
-          return true;
-        })) {
-        }
-      }
-      return met;
-    };
-    ASSERT_EQ(walkFrom(false), expected) << "ray " << k << " (start)";
-    ASSERT_EQ(walkFrom(true), expected) << "ray " << k << " (startUnit)";
+    }
+    ASSERT_EQ(met, expected) << "ray " << k;
     compared += static_cast<int>(expected.size());
   }
   EXPECT_GT(compared, 1000);
-  EXPECT_LT(steps, full_steps) << full_steps;  // the jumps skipped voxels (steps counts both walks)
+  EXPECT_LT(steps, full_steps / 2) << full_steps;  // the jumps skipped voxels
 }
 
 TEST(GainModel, VoxelCountsOncePerFrame) {

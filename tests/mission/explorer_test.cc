@@ -110,8 +110,9 @@ TEST(Explorer, TheUtilityStopEndsWhenNoCandidatePaysItsCost) {
 TEST(Explorer, SameSeedSameMission) {
   const Config c = smallConfig();
   SyntheticSensor s1(building(), c.camera), s2(building(), c.camera);
-  const MissionResult a = Explorer(c, s1, {}, 2).run();
-  const MissionResult b = Explorer(c, s2, {}, 1).run();  // thread count must not matter
+  // Neither the thread count nor the order in which threads take the candidates may matter.
+  const MissionResult a = Explorer(c, s1, {}, 3).run();
+  const MissionResult b = Explorer(c, s2, {}, 1).run();
   ASSERT_EQ(a.views.size(), b.views.size());
   for (std::size_t i = 0; i < a.views.size(); ++i) {
     EXPECT_EQ(a.views[i].pose.position_m, b.views[i].pose.position_m);
