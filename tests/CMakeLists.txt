@@ -1,6 +1,10 @@
 find_package(GTest 1.12 REQUIRED)
 include(GoogleTest)
 
+# The OGC KML 2.2 schema for the KML exporter's validation test (not vendored: tests/data/formats/SOURCES.md).
+set(VANTAGE_KML_SCHEMA_DIR "${PROJECT_SOURCE_DIR}/../shared/formats/schemas/kml22" CACHE PATH
+    "Folder holding ogckml22.xsd (the KML validation test is skipped without it)")
+
 # One test program per folder of the tree; each *_test.cc in tests/<folder>/ joins it.
 function(vantage_test_program name folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
@@ -12,7 +16,8 @@ function(vantage_test_program name folder)
   target_compile_definitions(${name} PRIVATE
     VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     VANTAGE_SHARE_DIR="${VANTAGE_SHARE_DIR}"
-    VANTAGE_FORMATS_DIR="${PROJECT_SOURCE_DIR}/../shared/formats"
+    VANTAGE_FORMATS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/formats"
+    VANTAGE_KML_SCHEMA_DIR="${VANTAGE_KML_SCHEMA_DIR}"
     VANTAGE_BINARY="$<TARGET_FILE:vantage>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
