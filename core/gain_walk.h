@@ -35,8 +35,8 @@ struct DdaFrame {
       shift_m = g.origin();
     }
   }
-  // floor(c / s) as OcTree::coordToKey computes it; the floor without a library call (equal for
-  // every value in int range).
+  // floor(c / s) as OcTree::coordToKey computes it, with a floor for values in int range (without
+  // SSE4.1, std::floor on a double is a long sequence that also serves larger values).
   int keyOf(float c) const {
     const double x = res_factor * static_cast<double>(c);
     const int k = static_cast<int>(x);
