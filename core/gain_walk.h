@@ -237,9 +237,9 @@ struct SkippingWalk {
         c = a == a_star ? d : c;
         r.key[a] += r.step[a] * c;
         r.t_max[a] += c * r.t_delta[a];
-        i += c * index_step[a];
       }
       if (r.atEnd() || std::min(std::min(r.t_max[0], r.t_max[1]), r.t_max[2]) > r.len || !inside()) return false;
+      i = indexOf();
       return true;
     }
     const int dim = r.next();
