@@ -214,7 +214,8 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
     const double inv[3] = {1.0 / static_cast<double>(dir.x()), 1.0 / static_cast<double>(dir.y()),
                            1.0 / static_cast<double>(dir.z())};
     double t_from = 0.0;
-    if (!inside && !clipToBox(o, dir, inv, static_cast<double>(range), lo, hi, &t_from)) continue;  // the ray misses the box
+    if (!inside && !clipToBox(o, dir, inv, static_cast<double>(range), lo, hi, &t_from))
+      continue;  // the ray misses the box
     typename Policy::Ray ray;
     policy.beginRay(ray);
     if constexpr (kSkipFree) {

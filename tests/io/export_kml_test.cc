@@ -17,13 +17,15 @@ bool haveXmllint() { return std::system("command -v xmllint > /dev/null 2>&1") =
 const std::string kSchema = std::string(VANTAGE_KML_SCHEMA_DIR) + "/ogckml22.xsd";
 
 int xmllint(const std::string& path) {
-  const std::string cmd = "xmllint --noout --nonet --schema '" + kSchema + "' '" + path + "' > '" + path + ".log' 2>&1";
+  const std::string cmd =
+      "xmllint --noout --nonet --schema '" + kSchema + "' '" + path + "' > '" + path + ".log' 2>&1";
   return std::system(cmd.c_str());
 }
 
 TEST(ExportKml, ValidatesAgainstTheOgcSchema) {
   if (!haveXmllint()) GTEST_SKIP() << "xmllint not installed (apt install libxml2-utils)";
-  if (!std::ifstream(kSchema)) GTEST_SKIP() << "no OGC KML 2.2 schema at " << kSchema << " (cmake -DVANTAGE_KML_SCHEMA_DIR=...)";
+  if (!std::ifstream(kSchema))
+    GTEST_SKIP() << "no OGC KML 2.2 schema at " << kSchema << " (cmake -DVANTAGE_KML_SCHEMA_DIR=...)";
   const std::string dir = test::tempDir("kml");
   const std::string path = dir + "/mission.kml";
   writeKml(test::squarePlan(), path);
