@@ -54,23 +54,18 @@ struct DdaFrame {
 // computeRayKeys sends them (y over x, z over both).
 struct DdaRay {
   int key[3], key_end[3], step[3];
-  float dir[3];
   double t_max[3], t_delta[3], len;
 
   // Returns false when origin and end share a voxel (computeRayKeys returns no key).
   bool init(const DdaFrame& f, const Eigen::Vector3f& origin, const Eigen::Vector3f& end) {
-    const int origin_key[3] = {f.keyOf(origin.x()), f.keyOf(origin.y()), f.keyOf(origin.z())};
-    return init(f, origin, origin_key, end);
-  }
-  // The same with the origin's key given (the rays of a frame share it).
-  bool init(const DdaFrame& f, const Eigen::Vector3f& origin, const int origin_key[3], const Eigen::Vector3f& end) {
-    key[0] = origin_key[0];
-    key[1] = origin_key[1];
-    key[2] = origin_key[2];
+    key[0] = f.keyOf(origin.x());
+    key[1] = f.keyOf(origin.y());
+    key[2] = f.keyOf(origin.z());
     key_end[0] = f.keyOf(end.x());
     key_end[1] = f.keyOf(end.y());
     key_end[2] = f.keyOf(end.z());
     if (atEnd()) return false;
+    float dir[3];  // normalised below, in float as computeRayKeys does
     dir[0] = end.x() - origin.x();
     dir[1] = end.y() - origin.y();
     dir[2] = end.z() - origin.z();
@@ -190,7 +185,6 @@ struct SkippingWalk {
     }
     if (r.atEnd()) return false;
     for (int a = 0; a < 3; ++a) {
-      r.dir[a] = dir[a];
       r.step[a] = dir[a] > 0.0f ? 1 : (dir[a] < 0.0f ? -1 : 0);
       if (r.step[a] != 0) {
         const double border = f.keyToCoord(r.key[a]) + r.step[a] * 0.5 * f.res;
