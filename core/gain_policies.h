@@ -90,16 +90,14 @@ inline double occupiedVoxelGainRankOne(const S& s, const Eigen::Vector3d& c_k, c
   const Eigen::Vector3d x = s.center();
   const int num_views = s.numViews();
   const Eigen::Vector3f* views = s.views();
+  double best_det = 0.0;
   if (num_views == 0) {
     const RankOneInformation b = singleViewInformationParts(x, c_k, p.depth);
-    const double best_det = rankOneCiMaxDeterminant(info, b.along, b.across, b.d);
-    if (!(best_det > det_a)) return 0.0;
-    return 0.5 * std::log(best_det / det_a);
+    best_det = rankOneCiMaxDeterminant(info, b.along, b.across, b.d);
   }
   // pairInformationParts for each stored view, without normalising the ray: d only enters as
   // (q_j . xi)^2 / |xi|^2.
   const Eigen::Vector3d a = x - c_k;
-  double best_det = 0.0;
   for (int k = 0; k < num_views; ++k) {
     const Eigen::Vector3d c_i = views[k].cast<double>();
     const Eigen::Vector3d xi = x - c_i;
