@@ -39,7 +39,9 @@ Command addCompareCommand(CLI::App& app) {
   sub->add_option("--jobs", args->jobs, "Runs in parallel (default: all cores; each run scores on one thread)");
   sub->footer("Example: vantage compare --scene gz_house_1 --starts 10 --views 40 --out out/compare");
   return {sub, [args] {
-            const io::Scene scene = io::loadScene(args->sim.scene);
+            const io::Scene scene = io::loadScene(args->sim.scene, meshPlacement(args->sim.mesh));
+            if (const std::string note = placementNote(scene); !note.empty())
+              std::fprintf(stderr, "%s\n", note.c_str());
             mission::Config base = effectiveConfig(args->sim, scene);
             base.mission.time_cost = false;         // MODEL 10: time-dependent cost off
             base.mission.return_guarantee = false;  // the paper's comparison runs without it

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/sim_setup.h"
 #include "core/camera.h"
 #include "core/error.h"
 #include "core/flight_area.h"
@@ -29,6 +30,7 @@ namespace {
 struct HullArgs {
   std::string map;
   std::string scene;
+  MeshFlags mesh;
   std::vector<double> box;
   geometry::HullOptions hull;
   geometry::CandidateOptions candidates;
@@ -105,7 +107,8 @@ int runHull(const HullArgs& args) {
     grid = std::make_unique<VoxelGrid>(io::loadMap(args.map));
     source = "map " + args.map;
   } else {
-    const io::Scene scene = io::loadScene(args.scene);
+    const io::Scene scene = io::loadScene(args.scene, meshPlacement(args.mesh));
+    if (const std::string note = placementNote(scene); !note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
     const Box box = args.box.empty() ? scene.default_box : parseBox(args.box);
     grid = std::make_unique<VoxelGrid>(sceneMap(scene, box));
     source = "scene " + scene.name + " (fully observed)";
@@ -155,6 +158,7 @@ Command addHullCommand(CLI::App& app) {
       "mesh passes through and the ground layer occupied, the rest of the box free.");
   sub->add_option("--map", args->map, "saved map (stem, .ot or .vmap)");
   sub->add_option("--scene", args->scene, "bundled scene name or mesh file (.ply, .obj, .stl)");
+  addMeshFlags(sub, args->mesh);
   sub->add_option("--box", args->box,
                   "with --scene: exploration box xmin,ymin,zmin,xmax,ymax,zmax (m); default the "
                   "scene's suggested box")

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/sim_setup.h"
 #include "core/camera.h"
 #include "core/error.h"
 #include "io/frame_io.h"
@@ -20,6 +21,7 @@ namespace {
 
 struct RenderArgs {
   std::string scene;
+  MeshFlags mesh;
   std::string pose;
   double pitch_deg = CameraOptions{}.mount_pitch_deg;
   int size_px = CameraOptions{}.render_image_size_px;
@@ -57,7 +59,9 @@ int runRender(const RenderArgs& args) {
   camera.render_image_size_px = args.size_px;
   camera.validate();
 
-  const io::Scene scene = io::loadScene(args.scene.empty() ? io::defaultSceneName() : args.scene);
+  const io::Scene scene =
+      io::loadScene(args.scene.empty() ? io::defaultSceneName() : args.scene, meshPlacement(args.mesh));
+  if (const std::string note = placementNote(scene); !note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
   const io::DepthRenderer renderer(scene.mesh, !args.no_ground);
   Pose pose;
   pose.position_m = Eigen::Vector3d(p[0], p[1], p[2]);
@@ -82,6 +86,7 @@ Command addRenderCommand(CLI::App& app) {
       "render", "Render one simulated depth frame of a scene: depth PNG (mm), JSON, world point cloud (PLY)");
   sub->add_option("--scene", args->scene, "bundled scene name or mesh file (.ply, .obj, .stl); default " +
                                               io::defaultSceneName());
+  addMeshFlags(sub, args->mesh);
   sub->add_option("--pose", args->pose, "camera position and heading: x,y,z,yaw_deg (ENU m; yaw 0 = east, CCW)")
       ->required();
   sub->add_option("--pitch-deg", args->pitch_deg, "camera pitch below horizontal, degrees")->capture_default_str();

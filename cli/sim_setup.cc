@@ -3,7 +3,10 @@
 #include <cmath>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/camera.h"
+#include "core/check.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/config_io.h"
@@ -29,9 +32,77 @@ std::vector<double> parseNumbers(const std::string& text, const std::string& fla
   return out;
 }
 
+void addMeshFlags(CLI::App* sub, MeshFlags& f) {
+  sub->add_option("--mesh-up", f.up, "Up axis of a mesh file: z, or y (glTF and most OBJ exports); "
+                                     "y turns the mesh +90 deg about x")
+      ->capture_default_str();
+  sub->add_option("--mesh-scale", f.scale, "Metres per unit of a mesh file (0.01 for cm, 0.001 for mm)")
+      ->capture_default_str();
+  sub->add_option("--mesh-frame", f.frame,
+                  "ground: a mesh file is moved so that its lowest point is on the simulated ground "
+                  "(z = 0) and its x-y centre at the origin, like the bundled scenes; file: its "
+                  "coordinates as they are (the ground is the file's z = 0). --box, --start and the "
+                  "outputs are in the resulting frame (scene.json records the move)")
+      ->capture_default_str();
+}
+
+io::MeshPlacement meshPlacement(const MeshFlags& f) {
+  io::MeshPlacement p;
+  if (f.up == "y" || f.up == "Y") {
+    p.up = io::MeshPlacement::Up::Y;
+  } else if (f.up != "z" && f.up != "Z") {
+    throw ConfigError("--mesh-up", "--mesh-up = \"" + f.up + "\": must be z or y");
+  }
+  if (!(std::isfinite(f.scale) && f.scale > 0))
+    throw ConfigError("--mesh-scale", "--mesh-scale = " + formatValue(f.scale) + ": must be a finite number > 0");
+  p.scale = f.scale;
+  if (f.frame != "ground" && f.frame != "file")
+    throw ConfigError("--mesh-frame", "--mesh-frame = \"" + f.frame + "\": must be ground or file");
+  p.on_ground = f.frame == "ground";
+  return p;
+}
+
+std::string placementNote(const io::Scene& s) {
+  if (s.bundled) return "";
+  const io::MeshPlacement& p = s.placement;
+  const bool moved = !s.moved_by_m.isZero(0.0);
+  if (!moved && p.up == io::MeshPlacement::Up::Z && p.scale == 1.0) return "";
+  std::vector<std::string> what;
+  if (p.scale != 1.0) what.push_back("scaled by " + formatValue(p.scale));
+  if (p.up == io::MeshPlacement::Up::Y) what.push_back("turned from y up to z up");
+  if (moved) {
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "moved by (%+.2f, %+.2f, %+.2f) m so that its lowest point is on the ground (z = 0) and "
+                  "its x-y centre at the origin",
+                  s.moved_by_m.x(), s.moved_by_m.y(), s.moved_by_m.z());
+    what.push_back(line);
+  }
+  std::string text = "scene " + s.name + ":";
+  for (std::size_t i = 0; i < what.size(); ++i) text += (i ? ", " : " ") + what[i];
+  return text + ". --box, --start and every output are in this frame (scene.json" +
+         (moved ? "; --mesh-frame file keeps the file's coordinates)" : ")");
+}
+
+void writeSceneJson(const io::Scene& s, const std::string& path) {
+  nlohmann::ordered_json j;
+  auto arr = [](const Eigen::Vector3d& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); };
+  j["scene"] = s.name;
+  j["bundled"] = s.bundled;
+  j["mesh_up"] = io::meshUpName(s.placement.up);
+  j["mesh_scale"] = s.placement.scale;
+  j["mesh_frame"] = s.bundled || s.placement.on_ground ? "ground" : "file";
+  j["moved_by_m"] = arr(s.moved_by_m);
+  j["mesh_bounds_min_m"] = arr(s.mesh_bounds.min_m);
+  j["mesh_bounds_max_m"] = arr(s.mesh_bounds.max_m);
+  j["triangles"] = s.mesh.triangles.size();
+  io::writeFileAtomic(path, j.dump(2) + "\n");
+}
+
 void addSimFlags(CLI::App* sub, SimArgs& a, bool with_method_and_start) {
   sub->add_option("--scene", a.scene, "Bundled scene name (see 'vantage scenes') or a PLY/OBJ/STL mesh file")
       ->required();
+  addMeshFlags(sub, a.mesh);
   sub->add_option("--config", a.config_file, "Mission file (YAML); flags below override it");
   sub->add_option("--box", a.box, "Exploration box xmin,ymin,zmin,xmax,ymax,zmax in metres "
                                   "(default: the scene's extents + 2 m on every side and above)")

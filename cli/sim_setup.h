@@ -12,8 +12,24 @@
 
 namespace vantage::cli {
 
+// How a mesh file given as a scene is placed in the world (io::MeshPlacement).
+struct MeshFlags {
+  std::string up = "z";         // --mesh-up z|y
+  double scale = 1.0;           // --mesh-scale
+  std::string frame = "ground";  // --mesh-frame ground|file
+};
+// Registers --mesh-up, --mesh-scale and --mesh-frame on `sub`.
+void addMeshFlags(CLI::App* sub, MeshFlags& flags);
+// ConfigError naming the flag for a bad value.
+io::MeshPlacement meshPlacement(const MeshFlags& flags);
+// One line for the operator on how a mesh file was placed; empty when the scene is as stored.
+std::string placementNote(const io::Scene& scene);
+// scene.json: the scene's name, placement, the translation it added and the mesh bounds.
+void writeSceneJson(const io::Scene& scene, const std::string& path);
+
 struct SimArgs {
   std::string scene;        // bundled name or mesh file
+  MeshFlags mesh;
   std::string config_file;  // optional mission.yaml
   std::vector<double> box;  // xmin,ymin,zmin,xmax,ymax,zmax
   std::vector<double> start;  // x,y

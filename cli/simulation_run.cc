@@ -47,6 +47,7 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
                                 const std::function<void(const mission::Progress&)>& on_view) {
   io::makeDirectories(out_dir);
   io::writeConfig(config, out_dir + "/run.yaml");
+  writeSceneJson(scene, out_dir + "/scene.json");
 
   io::SimulatedSensor sensor(scene.mesh, config.camera, config.mission.seed);
   VoxelGrid truth_grid(config.mission.box, config.map);
@@ -86,7 +87,9 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
 }
 
 SimulationOutcome runSimulation(const SimArgs& args, bool progress) {
-  const io::Scene scene = io::loadScene(args.scene);
+  const io::Scene scene = io::loadScene(args.scene, meshPlacement(args.mesh));
+  const std::string note = placementNote(scene);
+  if (progress && !note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
   const mission::Config config = effectiveConfig(args, scene);
   return runSimulation(config, scene, args.out, args.threads, progress);
 }

@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
 
@@ -20,14 +22,18 @@ std::string lower(std::string s) {
   return s;
 }
 
-bool isFinite(const Eigen::Vector3f& v) { return v.allFinite(); }
+// A mesh as read, in the file's coordinates and in double (placeMesh stores it as float).
+struct RawMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+};
 
 // Checks shared by PLY and OBJ once the mesh is assembled: `face_of_index` names the file's face
 // of each raw index; `index_base` is added to indices in messages (OBJ counts from 1).
-void checkMesh(const std::string& path, const TriangleMesh& mesh,
+void checkMesh(const std::string& path, const RawMesh& mesh,
                const std::vector<std::int64_t>& raw_indices, const char* face_word,
                const std::vector<int>& face_of_index, int index_base) {
-  const std::int64_t n = static_cast<std::int64_t>(mesh.vertices_m.size());
+  const std::int64_t n = static_cast<std::int64_t>(mesh.vertices.size());
   for (std::size_t k = 0; k < raw_indices.size(); ++k) {
     const std::int64_t i = raw_indices[k];
     if (i < 0 || i >= n) {
@@ -153,7 +159,7 @@ class PlyReader {
 };
 
 struct PlyParse {
-  TriangleMesh mesh;
+  RawMesh mesh;
   std::vector<std::int64_t> raw_indices;
   std::vector<int> face_of_index;
   std::vector<std::string> comments;
@@ -258,20 +264,20 @@ PlyParse parsePly(const std::string& path, bool want_faces) {
       saw_vertex = true;
       if (ix < 0 || iy < 0 || iz < 0)
         throw InputError(path + ": PLY header: element vertex lacks property x, y or z");
-      out.mesh.vertices_m.reserve(static_cast<std::size_t>(e.count));
+      out.mesh.vertices.reserve(static_cast<std::size_t>(e.count));
     }
     std::vector<std::int64_t> poly;
     for (std::int64_t item = 0; item < e.count; ++item) {
       reader.setContext(e.name, item);
-      Eigen::Vector3f v = Eigen::Vector3f::Zero();
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
       for (std::size_t k = 0; k < e.properties.size(); ++k) {
         const auto& p = e.properties[k];
         if (!p.is_list) {
           const double value = reader.read(p.type);
           if (is_vertex) {
-            if (static_cast<int>(k) == ix) v.x() = static_cast<float>(value);
-            if (static_cast<int>(k) == iy) v.y() = static_cast<float>(value);
-            if (static_cast<int>(k) == iz) v.z() = static_cast<float>(value);
+            if (static_cast<int>(k) == ix) v.x() = value;
+            if (static_cast<int>(k) == iy) v.y() = value;
+            if (static_cast<int>(k) == iz) v.z() = value;
           }
           continue;
         }
@@ -291,9 +297,9 @@ PlyParse parsePly(const std::string& path, bool want_faces) {
         }
       }
       if (is_vertex) {
-        if (!isFinite(v))
+        if (!v.allFinite())
           throw InputError(path + ": vertex " + std::to_string(item) + " has a non-finite coordinate");
-        out.mesh.vertices_m.push_back(v);
+        out.mesh.vertices.push_back(v);
       }
     }
   }
@@ -302,7 +308,7 @@ PlyParse parsePly(const std::string& path, bool want_faces) {
 }
 
 void assembleTriangles(PlyParse& p) {
-  const std::int64_t n = static_cast<std::int64_t>(p.mesh.vertices_m.size());
+  const std::int64_t n = static_cast<std::int64_t>(p.mesh.vertices.size());
   p.mesh.triangles.reserve(p.raw_indices.size() / 3);
   for (std::size_t k = 0; k + 2 < p.raw_indices.size(); k += 3) {
     bool ok = true;
@@ -313,7 +319,7 @@ void assembleTriangles(PlyParse& p) {
   }
 }
 
-TriangleMesh readPly(const std::string& path) {
+RawMesh readPly(const std::string& path) {
   PlyParse p = parsePly(path, true);
   assembleTriangles(p);
   checkMesh(path, p.mesh, p.raw_indices, "face", p.face_of_index, 0);
@@ -322,7 +328,7 @@ TriangleMesh readPly(const std::string& path) {
 
 // ---------------------------------------------------------------- OBJ
 
-TriangleMesh readObj(const std::string& path) {
+RawMesh readObj(const std::string& path) {
   const std::string data = readFile(path);
   PlyParse p;
   std::istringstream in(data);
@@ -338,15 +344,14 @@ TriangleMesh readObj(const std::string& path) {
     if (key == "v") {
       std::string t[3];
       words >> t[0] >> t[1] >> t[2];
-      Eigen::Vector3f v;
+      Eigen::Vector3d v;
       for (int a = 0; a < 3; ++a) {
         char* stop = nullptr;
-        const double d = std::strtod(t[a].c_str(), &stop);
+        v[a] = std::strtod(t[a].c_str(), &stop);
         if (t[a].empty() || *stop != '\0') throw InputError(where + "vertex needs three numbers x y z");
-        v[a] = static_cast<float>(d);
       }
-      if (!isFinite(v)) throw InputError(where + "vertex has a non-finite coordinate");
-      p.mesh.vertices_m.push_back(v);
+      if (!v.allFinite()) throw InputError(where + "vertex has a non-finite coordinate");
+      p.mesh.vertices.push_back(v);
     } else if (key == "f") {
       std::vector<std::int64_t> poly;
       std::string token;
@@ -356,7 +361,7 @@ TriangleMesh readObj(const std::string& path) {
         if (stop == token.c_str() || (*stop != '\0' && *stop != '/') || i == 0)
           throw InputError(where + "face index \"" + token + "\" is not a vertex number");
         // 1-based; negative counts back from the last vertex defined so far.
-        poly.push_back(i > 0 ? i - 1 : static_cast<std::int64_t>(p.mesh.vertices_m.size()) + i);
+        poly.push_back(i > 0 ? i - 1 : static_cast<std::int64_t>(p.mesh.vertices.size()) + i);
       }
       if (poly.size() < 3) throw InputError(where + "face needs at least three vertices");
       for (std::size_t j = 1; j + 1 < poly.size(); ++j) {
@@ -373,15 +378,15 @@ TriangleMesh readObj(const std::string& path) {
 
 // ---------------------------------------------------------------- STL
 
-TriangleMesh readStl(const std::string& path) {
+RawMesh readStl(const std::string& path) {
   const std::string data = readFile(path);
-  TriangleMesh mesh;
-  auto addTriangle = [&](const Eigen::Vector3f* v, std::size_t t) {
+  RawMesh mesh;
+  auto addTriangle = [&](const Eigen::Vector3d* v, std::size_t t) {
     for (int j = 0; j < 3; ++j)
-      if (!isFinite(v[j]))
+      if (!v[j].allFinite())
         throw InputError(path + ": triangle " + std::to_string(t) + " has a non-finite coordinate");
-    const int base = static_cast<int>(mesh.vertices_m.size());
-    mesh.vertices_m.insert(mesh.vertices_m.end(), {v[0], v[1], v[2]});
+    const int base = static_cast<int>(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), {v[0], v[1], v[2]});
     mesh.triangles.emplace_back(base, base + 1, base + 2);
   };
 
@@ -401,35 +406,35 @@ TriangleMesh readStl(const std::string& path) {
                        std::to_string(data.size()) + " bytes");
     for (std::uint32_t t = 0; t < n; ++t) {
       const char* rec = data.data() + 84 + 50ull * t;
-      Eigen::Vector3f v[3];
-      for (int j = 0; j < 3; ++j) std::memcpy(v[j].data(), rec + 12 + 12 * j, 12);
+      Eigen::Vector3f f[3];
+      for (int j = 0; j < 3; ++j) std::memcpy(f[j].data(), rec + 12 + 12 * j, 12);
+      const Eigen::Vector3d v[3] = {f[0].cast<double>(), f[1].cast<double>(), f[2].cast<double>()};
       addTriangle(v, t);
     }
   } else {
     std::istringstream in(data);
     std::string word;
-    std::vector<Eigen::Vector3f> loop;
+    std::vector<Eigen::Vector3d> loop;
     std::size_t t = 0;
     while (in >> word) {
       if (word == "vertex") {
-        Eigen::Vector3f v;
+        Eigen::Vector3d v;
         std::string c[3];
         in >> c[0] >> c[1] >> c[2];
         for (int a = 0; a < 3; ++a) {
           if (c[a].empty()) throw InputError(path + ": truncated ascii STL: the file ends inside a vertex");
           char* stop = nullptr;
-          const double d = std::strtod(c[a].c_str(), &stop);
+          v[a] = std::strtod(c[a].c_str(), &stop);
           if (*stop != '\0')
             throw InputError(path + ": ascii STL: \"" + c[a] + "\" is not a number (triangle " +
                              std::to_string(t) + ")");
-          v[a] = static_cast<float>(d);
         }
         loop.push_back(v);
       } else if (word == "endloop") {
         if (loop.size() < 3)
           throw InputError(path + ": ascii STL: triangle " + std::to_string(t) + " has fewer than 3 vertices");
         for (std::size_t j = 1; j + 1 < loop.size(); ++j) {
-          const Eigen::Vector3f tri[3] = {loop[0], loop[j], loop[j + 1]};
+          const Eigen::Vector3d tri[3] = {loop[0], loop[j], loop[j + 1]};
           addTriangle(tri, t);
         }
         loop.clear();
@@ -442,9 +447,7 @@ TriangleMesh readStl(const std::string& path) {
   return mesh;
 }
 
-}  // namespace
-
-TriangleMesh readMesh(const std::string& path) {
+RawMesh readRawMesh(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (ext == ".ply") return readPly(path);
   if (ext == ".obj") return readObj(path);
@@ -452,10 +455,48 @@ TriangleMesh readMesh(const std::string& path) {
   throw InputError(path + ": unknown mesh format \"" + ext + "\" (supported: .ply, .obj, .stl)");
 }
 
+}  // namespace
+
+const char* meshUpName(MeshPlacement::Up up) { return up == MeshPlacement::Up::Y ? "y" : "z"; }
+
+void MeshPlacement::validate() const {
+  if (!(std::isfinite(scale) && scale > 0)) failOption("mesh scale", scale, "must be a finite number > 0");
+}
+
+TriangleMesh readMesh(const std::string& path, const MeshPlacement& placement, Eigen::Vector3d* moved_by_m) {
+  placement.validate();
+  RawMesh raw = readRawMesh(path);
+  for (auto& v : raw.vertices) {
+    v *= placement.scale;
+    if (placement.up == MeshPlacement::Up::Y) v = Eigen::Vector3d(v.x(), -v.z(), v.y());  // +90 deg about x
+  }
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  if (placement.on_ground) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& v : raw.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    shift = Eigen::Vector3d(-0.5 * (lo.x() + hi.x()), -0.5 * (lo.y() + hi.y()), -lo.z());
+  }
+  TriangleMesh mesh;
+  mesh.vertices_m.reserve(raw.vertices.size());
+  for (const auto& v : raw.vertices) {
+    const Eigen::Vector3f w = (v + shift).cast<float>();
+    if (!w.allFinite())
+      throw InputError(path + ": a vertex is beyond float range after scaling by " + formatValue(placement.scale));
+    mesh.vertices_m.push_back(w);
+  }
+  mesh.triangles = std::move(raw.triangles);
+  if (moved_by_m) *moved_by_m = shift;
+  return mesh;
+}
+
 PlyPoints readPlyPoints(const std::string& path) {
   PlyParse p = parsePly(path, false);
   PlyPoints out;
-  out.points = std::move(p.mesh.vertices_m);
+  out.points.reserve(p.mesh.vertices.size());
+  for (const auto& v : p.mesh.vertices) out.points.push_back(v.cast<float>());
   out.comments = std::move(p.comments);
   return out;
 }

@@ -11,10 +11,27 @@
 
 namespace vantage::io {
 
-// Reads a mesh; the format comes from the extension (.ply, .obj, .stl, any case). InputError
+// How a mesh file's coordinates become world coordinates (metres, z up): scaled, turned so that
+// the file's up axis is z, then, with `on_ground`, moved so that the x-y centre of its bounds is
+// at the origin and its lowest point at z = 0, the simulated ground (the bundled scenes' frame).
+// All in double before the vertices are stored as float, so that a mesh in projected coordinates
+// (UTM: millions of metres from its origin) keeps its detail.
+struct MeshPlacement {
+  enum class Up { Z, Y };
+  Up up = Up::Z;        // Y: the glTF / most OBJ convention; (x, y, z) -> (x, -z, y), +90 deg about x
+  double scale = 1.0;   // file units to metres: 0.01 for cm, 0.001 for mm, 0.3048 for feet
+  bool on_ground = false;
+  bool isIdentity() const { return up == Up::Z && scale == 1.0 && !on_ground; }
+  void validate() const;  // ConfigError unless scale is finite and > 0
+};
+const char* meshUpName(MeshPlacement::Up up);  // "z" or "y"
+
+// Reads a mesh; the format comes from the extension (.ply, .obj, .stl, any case), placed by
+// `placement`; `moved_by_m` (if given) receives the translation that placing added. InputError
 // naming the file for: unknown format, unreadable or truncated file, malformed header or line,
 // no triangles, a non-finite coordinate, a vertex index out of range.
-TriangleMesh readMesh(const std::string& path);
+TriangleMesh readMesh(const std::string& path, const MeshPlacement& placement = {},
+                      Eigen::Vector3d* moved_by_m = nullptr);
 
 // The vertices and header comments of a PLY file (faces ignored; zero vertices allowed).
 // InputError as readMesh for malformed, truncated or non-finite data.

@@ -80,7 +80,8 @@ std::vector<BundledScene> bundledScenes() {
 
 std::string defaultSceneName() { return "gz_house_1"; }
 
-Scene loadScene(const std::string& name_or_file) {
+Scene loadScene(const std::string& name_or_file, const MeshPlacement& placement) {
+  placement.validate();
   Scene scene;
   scene.name = name_or_file;
   bool bundled = false;
@@ -91,6 +92,10 @@ Scene loadScene(const std::string& name_or_file) {
     for (const auto& s : bundledScenes()) {
       names += (names.empty() ? "" : ", ") + s.name;
       if (s.name == name_or_file) {
+        if (placement.up != MeshPlacement::Up::Z || placement.scale != 1.0)
+          throw ConfigError("mesh placement", "scene \"" + s.name +
+                                                  "\" is bundled: a mesh scale or up axis applies to mesh files "
+                                                  "only (the bundled scenes are in metres, z up, on the ground)");
         scene.mesh = readMesh(s.path);
         scene.default_box = s.suggested_box;
         bundled = true;
@@ -100,8 +105,10 @@ Scene loadScene(const std::string& name_or_file) {
       throw InputError("scene \"" + name_or_file + "\": neither a bundled scene (" + names +
                        ") nor a mesh file (.ply, .obj, .stl)");
   } else {
-    scene.mesh = readMesh(name_or_file);
+    scene.mesh = readMesh(name_or_file, placement, &scene.moved_by_m);
+    scene.placement = placement;
   }
+  scene.bundled = bundled;
   scene.mesh_bounds.min_m = scene.mesh.boundsMin().cast<double>();
   scene.mesh_bounds.max_m = scene.mesh.boundsMax().cast<double>();
   if (!bundled) scene.default_box = marginBox(scene.mesh_bounds);

@@ -10,6 +10,7 @@
 #include "core/box.h"
 #include "core/mesh.h"
 #include "core/voxel_grid.h"
+#include "io/mesh_io.h"
 
 namespace vantage::io {
 
@@ -30,13 +31,19 @@ std::string defaultSceneName();
 
 struct Scene {
   std::string name;  // bundled name or file path
+  bool bundled = false;
   TriangleMesh mesh;
   Box mesh_bounds;
   Box default_box;   // the suggested box (bundled), else mesh bounds + 2 m on every side and above
+  MeshPlacement placement;                            // how a mesh file was placed (bundled: none)
+  Eigen::Vector3d moved_by_m = Eigen::Vector3d::Zero();  // world = file (scaled, turned) + this
 };
 
-// `name_or_file`: a bundled scene name, or a path to a PLY/OBJ/STL file. InputError otherwise.
-Scene loadScene(const std::string& name_or_file);
+// `name_or_file`: a bundled scene name, or a path to a PLY/OBJ/STL file, read with `placement`.
+// The bundled scenes are already in the frame that on_ground gives (metres, z up, on the ground,
+// centred): a placement other than the default or on_ground alone is a ConfigError for them.
+// InputError when neither a name nor a readable mesh.
+Scene loadScene(const std::string& name_or_file, const MeshPlacement& placement = {});
 
 // Voxel indices of `grid` that the mesh surface passes through (dense surface sampling, no
 // inside/outside test), ground voxels excluded. Sorted, unique.

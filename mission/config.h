@@ -2,6 +2,7 @@
 // Everything a run is configured by: one options struct per component, grouped by section.
 // io/config_io.h reads and writes it as YAML (mission.yaml, run.yaml).
 
+#include <algorithm>
 #include <string>
 
 #include "core/camera.h"
@@ -55,6 +56,9 @@ struct Config {
   geometry::PathOptions paths;
   AreaOptions area;
 
+  // The largest map a mission may have: some 6 GB with two scoring threads.
+  static constexpr double kMaxMapVoxels = 2.0e8;
+
   // Validates every section; ConfigError names the first bad field.
   void validate() const {
     mission.validate();
@@ -71,6 +75,22 @@ struct Config {
       failOption("mission.box", mission.box.size(),
                  "must be at least one voxel (map.voxel_size_m = " + formatValue(map.voxel_size_m) +
                      ") along every axis");
+    // OctoMap keys are 16 bits around the origin: the .ot/.bt maps can hold nothing farther.
+    const double reach_m = 32767.0 * map.voxel_size_m;
+    if (std::max(mission.box.min_m.cwiseAbs().maxCoeff(), mission.box.max_m.cwiseAbs().maxCoeff()) > reach_m)
+      failOption("mission.box_min_m", mission.box.min_m,
+                 "the box (max " + formatValue(mission.box.max_m) + ") must lie within " + formatValue(reach_m) +
+                     " m of the origin on every axis (OctoMap's key range at map.voxel_size_m = " +
+                     formatValue(map.voxel_size_m) +
+                     "): use local coordinates (a mission's frame is ENU at its home; a scene mesh file "
+                     "is moved there with --mesh-frame ground)");
+    const double voxels = (mission.box.size() / map.voxel_size_m).array().ceil().prod();
+    if (voxels > kMaxMapVoxels)
+      failOption("mission.box", mission.box.size(),
+                 "holds " + formatValue(voxels) + " voxels at map.voxel_size_m = " + formatValue(map.voxel_size_m) +
+                     "; at most " + formatValue(kMaxMapVoxels) +
+                     " (the map and each scoring thread's fields take some 30 bytes per voxel): use a "
+                     "larger voxel size or a smaller box");
   }
 
   template <class V>

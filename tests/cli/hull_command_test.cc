@@ -70,6 +70,35 @@ TEST(HullCommand, SavedUnknownMapWrapsItsBox) {
   EXPECT_NE(r.out.find("479 boundary voxels wrapped"), std::string::npos) << r.out;
 }
 
+// A mesh in projected coordinates, 412 m above its datum: placed on the ground at the origin,
+// the hull and its candidates are around the origin and the operator is told the move.
+TEST(HullCommand, AFarMeshFileIsPlacedOnTheGround) {
+  const std::string mesh = testing::TempDir() + "/far_box.obj";
+  {
+    std::ofstream obj(mesh);
+    for (int c = 0; c < 8; ++c)
+      obj << "v " << ((c & 1) ? 512353.0 : 512337.0) << " " << ((c & 2) ? 5403216.0 : 5403204.0) << " "
+          << ((c & 4) ? 421.0 : 412.0) << "\n";
+    obj << "f 1 2 4 3\nf 5 6 8 7\nf 1 2 6 5\nf 3 4 8 7\nf 1 3 7 5\nf 2 4 8 6\n";
+  }
+  const std::string dir = testing::TempDir() + "/hull_far";
+  const Outcome r = runVantage("hull --scene " + mesh + " --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("moved by (-512345.00, -5403210.00, -412.00) m"), std::string::npos) << r.out;
+  const std::vector<std::string> csv = lines(dir + "/candidates.csv");
+  ASSERT_GT(csv.size(), 50u) << r.out;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    std::stringstream row(csv[i]);
+    std::vector<double> v;
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    // The box is the 16 x 12 x 9 m building plus 2 m; the hull wraps it (and the ground layer)
+    // at 5 m, a few metres more where the wrap rounds the slab's edges. Unplaced, they would be
+    // half a million metres away.
+    EXPECT_LE(std::hypot(v[0], v[1]), 25.0) << csv[i];
+    EXPECT_LE(v[2], 20.0) << csv[i];
+  }
+}
+
 TEST(HullCommand, BadInvocationsExitWithTheRightCode) {
   const std::string dir = testing::TempDir() + "/hull_bad";
   Outcome r = runVantage("hull --out " + dir);

@@ -79,7 +79,7 @@ TEST(SimulateCommand, WritesEveryOutputWithTheDocumentedColumns) {
   EXPECT_GE(summary.at("min_clearance_to_mesh_m").get<double>(), 1.0);
   std::ifstream mj(dir + "/metrics.json");
   EXPECT_EQ(nlohmann::json::parse(mj).size(), m.size() - 1);
-  for (const std::string f : {"run.yaml", "map.ot", "map.vmap", "map.bt", "uncertainty.svg",
+  for (const std::string f : {"run.yaml", "scene.json", "map.ot", "map.vmap", "map.bt", "uncertainty.svg",
                               "explored.svg", "path_length.svg", "direction_histogram.svg",
                               "path_top.svg", "path_side.svg", "mission/mission.plan",
                               "mission/mission.waypoints", "mission/mission.kml"}) {
@@ -120,6 +120,9 @@ TEST(SimulateCommand, BadSceneAndBadFlags) {
   EXPECT_EQ(runVantage("simulate --scene no_such_scene --out /tmp/x").code, 3);
   EXPECT_EQ(runVantage("simulate --scene gz_house_1 --time-limit -5 --out /tmp/x").code, 2);
   EXPECT_EQ(runVantage("simulate --scene gz_house_1 --method nope --out /tmp/x").code, 2);
+  EXPECT_EQ(runVantage("simulate --scene gz_house_1 --mesh-up x --out /tmp/x").code, 2);
+  EXPECT_EQ(runVantage("simulate --scene gz_house_1 --mesh-up y --out /tmp/x").code, 2);  // bundled
+  EXPECT_EQ(runVantage("simulate --scene gz_house_1 --box 1e5,0,0,1.0001e5,10,10 --out /tmp/x").code, 2);
 }
 
 TEST(CompareCommand, TwoMethodsOneStartWritesTablesAndFigures) {

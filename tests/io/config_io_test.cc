@@ -97,6 +97,30 @@ TEST(ConfigIo, InvertedBox) {
             "is inverted or empty");
 }
 
+TEST(ConfigIo, BoxBeyondOctoMapsRangeOrTooLargeIsRejected) {
+  mission::Config c;
+  c.mission.box.min_m = {512335, 5403200, 0};  // UTM-like: not a local frame
+  c.mission.box.max_m = {512355, 5403220, 20};
+  c.mission.start_m = {512345, 5403195, 0};
+  try {
+    c.validate();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("must lie within 16383.5 m of the origin"), std::string::npos) << e.what();
+  }
+  c.mission.box.min_m = {-1000, -1000, 0};  // 4000 x 4000 x 100 voxels of 0.5 m
+  c.mission.box.max_m = {1000, 1000, 50};
+  c.mission.start_m = {0, -1001, 0};
+  try {
+    c.validate();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds 1.6e+09 voxels"), std::string::npos) << e.what();
+  }
+  c.map.voxel_size_m = 2.0;  // 1000 x 1000 x 25: within the limit
+  EXPECT_NO_THROW(c.validate());
+}
+
 TEST(ConfigIo, NegativeTimeLimit) {
   EXPECT_EQ(errorOf("mission:\n  time_limit_s: -5\n"), "m.yaml:2: mission.time_limit_s = -5: must be > 0");
 }

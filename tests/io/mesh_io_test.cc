@@ -148,6 +148,52 @@ TEST_F(MeshIoTest, WritePlyMeshRoundTrips) {
 const std::string kPlyHead =
     "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
 
+// A box in centimetres, y up, half a million metres from the file's origin: placed, it is the
+// box [-0.56, 0.56] x [-1, 1] x [0, 3] m. Float reading before the move would be off by up to
+// 0.03 m (the float step at 5e5).
+TEST_F(MeshIoTest, PlacementScalesTurnsAndGroundsInDouble) {
+  std::string obj;
+  for (int c = 0; c < 8; ++c) {
+    const double x = (c & 1) ? 50000113.0 : 50000001.0;     // cm
+    const double y_up = (c & 2) ? 40300.0 : 40000.0;        // cm, the file's up axis
+    const double z = (c & 4) ? -300000000.0 : -300000200.0;  // cm
+    char line[128];
+    std::snprintf(line, sizeof line, "v %.1f %.1f %.1f\n", x, y_up, z);
+    obj += line;
+  }
+  obj += "f 1 2 4 3\nf 5 6 8 7\nf 1 2 6 5\nf 3 4 8 7\nf 1 3 7 5\nf 2 4 8 6\n";
+  const std::string path = write("far_cm_yup.obj", obj);
+  MeshPlacement p;
+  p.up = MeshPlacement::Up::Y;
+  p.scale = 0.01;
+  p.on_ground = true;
+  Eigen::Vector3d moved;
+  const TriangleMesh m = readMesh(path, p, &moved);
+  ASSERT_EQ(m.triangles.size(), 12u);
+  // (x, y, z) -> (x, -z, y) after scaling: x in [500000.01, 500001.13], y in [3e6, 3e6 + 2],
+  // z in [400, 403]; the move puts the x-y centre at 0 and z = 400 on the ground.
+  EXPECT_NEAR(moved.x(), -500000.57, 1e-6);
+  EXPECT_NEAR(moved.y(), -3000001.0, 1e-6);
+  EXPECT_NEAR(moved.z(), -400.0, 1e-9);
+  const Eigen::Vector3f lo = m.boundsMin(), hi = m.boundsMax();
+  EXPECT_NEAR(lo.x(), -0.56, 1e-6);
+  EXPECT_NEAR(hi.x(), 0.56, 1e-6);
+  EXPECT_NEAR(lo.y(), -1.0, 1e-6);
+  EXPECT_NEAR(hi.y(), 1.0, 1e-6);
+  EXPECT_NEAR(lo.z(), 0.0, 1e-6);
+  EXPECT_NEAR(hi.z(), 3.0, 1e-6);
+  // The file's top (y_up = 403 m) is now the top: turning is a rotation, not a reflection.
+  for (int c = 0; c < 8; ++c)
+    EXPECT_NEAR(m.vertices_m[c].z(), (c & 2) ? 3.0 : 0.0, 1e-6) << c;
+  for (int c = 0; c < 8; ++c)
+    EXPECT_NEAR(m.vertices_m[c].y(), (c & 4) ? -1.0 : 1.0, 1e-6) << c;  // y = -z_file
+  // Without placement the file is read as stored.
+  EXPECT_NEAR(readMesh(path).vertices_m[0].x(), 50000001.0f, 4.0f);
+  MeshPlacement bad;
+  bad.scale = 0.0;
+  EXPECT_THROW(readMesh(path, bad), ConfigError);
+}
+
 TEST_F(MeshIoTest, EmptyMeshIsRejected) {
   const std::string p = write("empty.ply", kPlyHead + "element face 0\nproperty list uchar int vertex_indices\n"
                                                       "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n");

@@ -48,6 +48,31 @@ TEST(Scene, MeshFileGetsAMarginBox) {
   EXPECT_EQ(scene.default_box.max_m, Eigen::Vector3d(3, 3, 3));
 }
 
+TEST(Scene, MeshFileOnTheGroundIsMovedAndSaysBy) {
+  // unit_cube.obj spans [0, 1]^3: centred in x-y, its floor already on the ground.
+  MeshPlacement p;
+  p.on_ground = true;
+  p.scale = 2.0;
+  const Scene scene = loadScene(std::string(VANTAGE_TEST_DATA_DIR) + "/unit_cube.obj", p);
+  EXPECT_FALSE(scene.bundled);
+  EXPECT_EQ(scene.moved_by_m, Eigen::Vector3d(-1, -1, 0));
+  EXPECT_EQ(scene.mesh_bounds.min_m, Eigen::Vector3d(-1, -1, 0));
+  EXPECT_EQ(scene.default_box.min_m, Eigen::Vector3d(-3, -3, 0));
+  EXPECT_EQ(scene.default_box.max_m, Eigen::Vector3d(3, 3, 4));
+}
+
+TEST(Scene, BundledScenesTakeNoMeshOptions) {
+  MeshPlacement p;
+  p.up = MeshPlacement::Up::Y;
+  EXPECT_THROW(loadScene("gz_house_1", p), ConfigError);
+  MeshPlacement ground;
+  ground.on_ground = true;  // already so: nothing moves
+  const Scene a = loadScene("gz_house_1", ground), b = loadScene("gz_house_1");
+  EXPECT_TRUE(a.bundled);
+  EXPECT_EQ(a.moved_by_m, Eigen::Vector3d::Zero());
+  EXPECT_EQ(a.mesh.vertices_m, b.mesh.vertices_m);
+}
+
 TEST(Scene, UnknownSceneIsNamed) {
   try {
     loadScene("gz_castle");
