@@ -52,20 +52,25 @@ struct CandidateOptions {
 
 struct PathOptions {
   std::string planner = "rrt_connect";  // rrt_connect | rrt_star
-  double time_budget_s = 0.05;           // OMPL time per query
+  int max_iterations = 2000;             // OMPL iterations per query (deterministic end)
+  double time_cap_s = 1.0;               // wall-clock guard per query (machine-dependent)
   bool simplify = true;                  // OMPL path simplification
   double check_step_m = 0.0;             // clearance checks along segments; 0 = voxel_size/2
 
   void validate() const {
     if (planner != "rrt_connect" && planner != "rrt_star")
       failOption("paths.planner", planner, "must be one of rrt_connect, rrt_star");
-    requirePositive("paths.time_budget_s", time_budget_s);
+    requireRange("paths.max_iterations", max_iterations, 1, 100000000);
+    requirePositive("paths.time_cap_s", time_cap_s);
     requireNonNegative("paths.check_step_m", check_step_m);
   }
   template <class V>
   void fields(V& v) {
     v("planner", planner, "OMPL planner when the straight segment is blocked: rrt_connect, rrt_star");
-    v("time_budget_s", time_budget_s, "OMPL time budget per path query");
+    v("max_iterations", max_iterations,
+      "OMPL iterations per path query: the search ends there on any machine (repeatable runs)");
+    v("time_cap_s", time_cap_s,
+      "wall-clock guard per path query; a query it stops fails, the one machine-dependent end");
     v("simplify", simplify, "simplify OMPL paths");
     v("check_step_m", check_step_m, "clearance check spacing along a segment; 0 = voxel_size_m/2");
   }

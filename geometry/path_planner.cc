@@ -13,6 +13,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
@@ -63,6 +64,16 @@ class SeededSampler : public ob::RealVectorStateSampler {
   SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed)
       : ob::RealVectorStateSampler(space) {
     rng_.setLocalSeed(seed);
+  }
+};
+
+// A planner whose own random numbers (RRT*'s goal bias) come from the query's seed, not from
+// OMPL's global sequence, which threads would draw from in any order.
+template <class Planner>
+class Seeded : public Planner {
+ public:
+  Seeded(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : Planner(si) {
+    this->rng_.setLocalSeed(seed ^ 0x5bd1e995u);
   }
 };
 
@@ -209,17 +220,22 @@ PathResult PathPlanner::plan(const Eigen::Vector3d& from, const Eigen::Vector3d&
   problem->setStartAndGoalStates(start, goal);
   ob::PlannerPtr planner;
   if (options_.planner == "rrt_star")
-    planner = std::make_shared<og::RRTstar>(si);
+    planner = std::make_shared<Seeded<og::RRTstar>>(si, sampler_seed);
   else
-    planner = std::make_shared<og::RRTConnect>(si);
+    planner = std::make_shared<Seeded<og::RRTConnect>>(si, sampler_seed);
   planner->setProblemDefinition(problem);
   planner->setup();
-  const ob::PlannerStatus status =
-      planner->solve(ob::timedPlannerTerminationCondition(options_.time_budget_s));
+  // The search ends after max_iterations, whatever the machine's speed: that keeps runs
+  // repeatable. The wall-clock cap only guards against a pathological map.
+  ob::IterationTerminationCondition iterations(static_cast<unsigned>(options_.max_iterations));
+  const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
+      iterations, ob::timedPlannerTerminationCondition(options_.time_cap_s)));
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.reason = "the straight segment " + describe(from) + " -> " + describe(to) +
-                    " is blocked and " + options_.planner + " found no path within " +
-                    formatValue(options_.time_budget_s) + " s";
+    const bool capped = iterations.getTimesCalled() < static_cast<unsigned>(options_.max_iterations);
+    result.reason = "the straight segment " + describe(from) + " -> " + describe(to) + " is blocked and " +
+                    options_.planner + " found no path in " +
+                    (capped ? formatValue(options_.time_cap_s) + " s (paths.time_cap_s)"
+                            : std::to_string(options_.max_iterations) + " iterations (paths.max_iterations)");
     return result;
   }
   std::vector<Eigen::Vector3d> raw;

@@ -1,6 +1,7 @@
 #include "geometry/path_planner.h"
 
 #include <cmath>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -81,14 +82,27 @@ TEST(PathPlanner, DeterministicForAGivenSeed) {
   const VoxelGrid g = wallMap();
   const ClearanceField field(g);
   const FlightArea area;
-  const PathPlanner a(field, area, g.box(), PathOptions{}, 1.0, 9);
-  const PathPlanner b(field, area, g.box(), PathOptions{}, 1.0, 9);
-  const PathResult r1 = a.plan({5, 5, 4}, {25, 6, 5});
-  const PathResult r2 = a.plan({5, 5, 4}, {25, 6, 5});
-  const PathResult r3 = b.plan({5, 5, 4}, {25, 6, 5});
-  ASSERT_TRUE(r1.reachable && r2.reachable && r3.reachable);
-  EXPECT_EQ(r1.path.points_m, r2.path.points_m);
-  EXPECT_EQ(r1.path.points_m, r3.path.points_m);
+  for (const char* name : {"rrt_connect", "rrt_star"}) {
+    PathOptions options;
+    options.planner = name;
+    options.max_iterations = 500;
+    const PathPlanner a(field, area, g.box(), options, 1.0, 9);
+    const PathPlanner b(field, area, g.box(), options, 1.0, 9);
+    const PathResult r1 = a.plan({5, 5, 4}, {25, 6, 5});
+    const PathResult r2 = a.plan({5, 5, 4}, {25, 6, 5});
+    // Other queries first, on another thread: neither the order nor the thread matter (RRT*'s
+    // goal bias draws from the query's seed, not OMPL's global sequence).
+    PathResult r3;
+    std::thread other([&] {
+      b.plan({5, 20, 4}, {25, 20, 5});
+      b.plan({5, 5, 6}, {25, 8, 4});
+      r3 = b.plan({5, 5, 4}, {25, 6, 5});
+    });
+    other.join();
+    ASSERT_TRUE(r1.reachable && r2.reachable && r3.reachable) << name;
+    EXPECT_EQ(r1.path.points_m, r2.path.points_m) << name;
+    EXPECT_EQ(r1.path.points_m, r3.path.points_m) << name;
+  }
 }
 
 TEST(PathPlanner, UnreachableTargetsComeWithAReason) {
@@ -101,14 +115,20 @@ TEST(PathPlanner, UnreachableTargetsComeWithAReason) {
   const ClearanceField field(g);
   FlightArea area;
   PathOptions options;
-  options.time_budget_s = 0.02;
+  options.max_iterations = 300;
   const PathPlanner planner(field, area, g.box(), options, 1.0, 5);
   const PathResult sealed = planner.plan({1.5, 1.5, 4}, {6, 6, 6});
   EXPECT_FALSE(sealed.reachable);
   EXPECT_TRUE(sealed.path.points_m.empty());
   EXPECT_EQ(sealed.reason,
             "the straight segment [1.5, 1.5, 4] -> [6, 6, 6] is blocked and rrt_connect found no "
-            "path within 0.02 s");
+            "path in 300 iterations (paths.max_iterations)");
+  PathOptions capped = options;
+  capped.max_iterations = 100000000;
+  capped.time_cap_s = 0.01;
+  EXPECT_EQ(PathPlanner(field, area, g.box(), capped, 1.0, 5).plan({1.5, 1.5, 4}, {6, 6, 6}).reason,
+            "the straight segment [1.5, 1.5, 4] -> [6, 6, 6] is blocked and rrt_connect found no "
+            "path in 0.01 s (paths.time_cap_s)");
   const PathResult in_wall = planner.plan({1.5, 1.5, 4}, {3.75, 6, 6});
   EXPECT_FALSE(in_wall.reachable);
   EXPECT_EQ(in_wall.reason,
