@@ -5,6 +5,6 @@ add_library(vantage_io STATIC ${VANTAGE_IO_SOURCES})
 add_library(vantage::io ALIAS vantage_io)
 target_link_libraries(vantage_io
   PUBLIC vantage::mission vantage::geometry vantage::core
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json embree vantage::geographiclib PNG::PNG
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json embree vantage::geographiclib PNG::PNG ZLIB::ZLIB
           Threads::Threads)
 target_compile_definitions(vantage_io PRIVATE VANTAGE_SHARE_DIR="${VANTAGE_SHARE_DIR}")

@@ -12,6 +12,7 @@
 #include "core/check.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/zip_reader.h"
 
 namespace vantage::io {
 namespace {
@@ -195,13 +196,25 @@ std::vector<LatLon> parseGeoJsonPolygon(const std::string& text, const std::stri
 std::vector<LatLon> readPolygonFile(const std::string& path) {
   const std::string text = readFile(path);
   if (hasSuffix(path, ".kml")) return parseKmlPolygon(text, path);
+  if (hasSuffix(path, ".kmz")) {  // Google Earth's default: a ZIP with doc.kml (or another .kml)
+    std::string member;
+    for (const std::string& name : zipMemberNames(text, path)) {
+      if (name == "doc.kml") {
+        member = name;
+        break;
+      }
+      if (member.empty() && hasSuffix(name, ".kml")) member = name;
+    }
+    if (member.empty()) throw InputError(path + ": the KMZ archive holds no .kml file");
+    return parseKmlPolygon(zipMember(text, member, path), path + " (" + member + ")");
+  }
   if (hasSuffix(path, ".geojson") || hasSuffix(path, ".json")) return parseGeoJsonPolygon(text, path);
-  throw InputError(path + ": unknown polygon file type: use .kml, .geojson or .json");
+  throw InputError(path + ": unknown polygon file type: use .kml, .kmz, .geojson or .json");
 }
 
 std::vector<LatLon> readPolygonSpec(const std::string& spec) {
   std::error_code ec;
-  if (hasSuffix(spec, ".kml") || hasSuffix(spec, ".geojson") || hasSuffix(spec, ".json") ||
+  if (hasSuffix(spec, ".kml") || hasSuffix(spec, ".kmz") || hasSuffix(spec, ".geojson") || hasSuffix(spec, ".json") ||
       std::filesystem::is_regular_file(spec, ec))
     return readPolygonFile(spec);
   return parseLatLonList(spec, "flight area \"" + spec + "\"");

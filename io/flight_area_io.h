@@ -1,6 +1,6 @@
 #pragma once
 // The flight area as a lat/lon polygon: an inline list, a KML file (Polygon / LinearRing, e.g.
-// drawn in Google Earth) or a GeoJSON file (Polygon / MultiPolygon, first ring; Feature,
+// drawn in Google Earth; or a KMZ archive of one, Google Earth's default) or a GeoJSON file (Polygon / MultiPolygon, first ring; Feature,
 // FeatureCollection), converted to a local ENU polygon at the home point.
 
 #include <string>
@@ -24,7 +24,8 @@ std::vector<LatLon> parseLatLonList(const std::string& text, const std::string& 
 std::vector<LatLon> parseKmlPolygon(const std::string& text, const std::string& origin);
 // The first ring of the first Polygon / MultiPolygon of a GeoJSON document ([lon, lat] pairs).
 std::vector<LatLon> parseGeoJsonPolygon(const std::string& text, const std::string& origin);
-// By file extension: .kml, .geojson / .json. InputError when unreadable or malformed.
+// By file extension: .kml, .kmz (its doc.kml, else its first .kml), .geojson / .json. InputError
+// when unreadable or malformed.
 std::vector<LatLon> readPolygonFile(const std::string& path);
 // A file path (when the file exists or the name ends with .kml/.geojson/.json), else an inline list.
 std::vector<LatLon> readPolygonSpec(const std::string& spec);

@@ -1,11 +1,15 @@
 #include "io/flight_area_io.h"
 
+#include <cstdlib>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "export_test_plan.h"
+#include "io/atomic_file.h"
+#include "io/zip_reader.h"
+#include "io/zip_writer.h"
 
 namespace vantage::io {
 namespace {
@@ -122,6 +126,52 @@ TEST(FlightAreaIo, TooFewVertices) {
     EXPECT_STREQ(e.what(),
                  "flight area --flight-area: has 2 distinct vertices: a polygon needs at least 3");
   }
+}
+
+// Google Earth saves places as KMZ by default: a ZIP archive with doc.kml.
+TEST(FlightAreaIo, KmzGivesTheRingOfItsKml) {
+  const std::vector<LatLon> expected = readPolygonFile(writeTemp("ref.kml", kGoogleEarthKml));
+  const std::string stored = writeTemp(
+      "stored.kmz", zipStored({{"files/readme.txt", "not the polygon"}, {"doc.kml", kGoogleEarthKml}}));
+  const std::vector<LatLon> ring = readPolygonFile(stored);
+  ASSERT_EQ(ring.size(), expected.size());
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    EXPECT_EQ(ring[i].latitude_deg, expected[i].latitude_deg);
+    EXPECT_EQ(ring[i].longitude_deg, expected[i].longitude_deg);
+  }
+  // Deflated, as zip(1) writes it: an archive from an independent implementation.
+  if (std::system("command -v zip > /dev/null 2>&1") != 0) GTEST_SKIP() << "zip not installed";
+  const std::string dir = test::tempDir("area_kmz");
+  std::ofstream(dir + "/area.kml") << kGoogleEarthKml;
+  ASSERT_EQ(std::system(("cd '" + dir + "' && rm -f area.kmz && zip -q -9 area.kmz area.kml").c_str()), 0);
+  const std::string kmz = dir + "/area.kmz";
+  const std::string bytes = readFile(kmz);
+  ASSERT_LT(bytes.size(), std::string(kGoogleEarthKml).size());  // deflated: smaller than the text
+  EXPECT_EQ(zipMember(bytes, "area.kml", kmz), kGoogleEarthKml);
+  const std::vector<LatLon> deflated = readPolygonFile(kmz);
+  ASSERT_EQ(deflated.size(), expected.size());
+  EXPECT_EQ(deflated[2].latitude_deg, expected[2].latitude_deg);
+}
+
+TEST(FlightAreaIo, DamagedKmzIsNamed) {
+  auto errorOf = [](const std::string& path) {
+    try {
+      readPolygonFile(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string not_zip = writeTemp("text.kmz", kGoogleEarthKml);
+  EXPECT_EQ(errorOf(not_zip), not_zip + ": not a ZIP archive, or a truncated one (no end of central directory record)");
+  const std::string no_kml = writeTemp("nokml.kmz", zipStored({{"a.txt", "x"}}));
+  EXPECT_EQ(errorOf(no_kml), no_kml + ": the KMZ archive holds no .kml file");
+  std::string archive = zipStored({{"doc.kml", kGoogleEarthKml}});
+  archive[30 + 7 + 200] ^= 0x20;  // one byte of doc.kml's data (after the 30-byte header and name)
+  const std::string flipped = writeTemp("flipped.kmz", archive);
+  EXPECT_EQ(errorOf(flipped), flipped + ": member doc.kml: CRC-32 mismatch (damaged archive)");
+  const std::string cut = writeTemp("cut.kmz", zipStored({{"doc.kml", kGoogleEarthKml}}).substr(0, 400));
+  EXPECT_NE(errorOf(cut).find(cut + ": not a ZIP archive"), std::string::npos) << errorOf(cut);
 }
 
 TEST(FlightAreaIo, MalformedFilesNameTheFile) {

@@ -1,0 +1,108 @@
+#include "io/zip_reader.h"
+
+#include <zlib.h>
+
+#include <cstdint>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace vantage::io {
+namespace {
+
+std::uint32_t u16(const std::string& b, std::size_t at) {
+  return static_cast<std::uint32_t>(static_cast<unsigned char>(b[at])) |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 1])) << 8;
+}
+std::uint32_t u32(const std::string& b, std::size_t at) { return u16(b, at) | u16(b, at + 2) << 16; }
+
+struct Member {
+  std::string name;
+  std::uint32_t flags = 0, method = 0, crc = 0, compressed = 0, size = 0, local_offset = 0;
+};
+
+// The central directory, found through its end record (the last 22 bytes, or before a comment).
+std::vector<Member> centralDirectory(const std::string& zip, const std::string& origin) {
+  const InputError not_zip(origin + ": not a ZIP archive, or a truncated one (no end of central directory record)");
+  if (zip.size() < 22) throw not_zip;
+  std::size_t end = std::string::npos;
+  const std::size_t lowest = zip.size() > 22 + 65535 ? zip.size() - 22 - 65535 : 0;
+  for (std::size_t at = zip.size() - 22 + 1; at-- > lowest;)
+    if (u32(zip, at) == 0x06054b50u) {
+      end = at;
+      break;
+    }
+  if (end == std::string::npos) throw not_zip;
+  const std::uint32_t count = u16(zip, end + 10), dir_size = u32(zip, end + 12), dir_at = u32(zip, end + 16);
+  if (static_cast<std::uint64_t>(dir_at) + dir_size > end)
+    throw InputError(origin + ": truncated ZIP archive: the central directory lies beyond the file");
+  std::vector<Member> out;
+  std::size_t at = dir_at;
+  for (std::uint32_t k = 0; k < count; ++k) {
+    if (at + 46 > end || u32(zip, at) != 0x02014b50u)
+      throw InputError(origin + ": damaged ZIP archive: central directory entry " + std::to_string(k));
+    Member m;
+    m.flags = u16(zip, at + 8);
+    m.method = u16(zip, at + 10);
+    m.crc = u32(zip, at + 16);
+    m.compressed = u32(zip, at + 20);
+    m.size = u32(zip, at + 24);
+    const std::uint32_t name_len = u16(zip, at + 28), extra_len = u16(zip, at + 30), comment_len = u16(zip, at + 32);
+    m.local_offset = u32(zip, at + 42);
+    if (at + 46 + name_len > end)
+      throw InputError(origin + ": damaged ZIP archive: central directory entry " + std::to_string(k));
+    m.name = zip.substr(at + 46, name_len);
+    out.push_back(m);
+    at += 46 + name_len + extra_len + comment_len;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> zipMemberNames(const std::string& zip, const std::string& origin) {
+  std::vector<std::string> names;
+  for (const Member& m : centralDirectory(zip, origin)) names.push_back(m.name);
+  return names;
+}
+
+std::string zipMember(const std::string& zip, const std::string& name, const std::string& origin) {
+  for (const Member& m : centralDirectory(zip, origin)) {
+    if (m.name != name) continue;
+    const std::string where = origin + ": member " + name;
+    if (m.flags & 1u) throw InputError(where + " is encrypted");
+    if (m.method != 0 && m.method != 8)
+      throw InputError(where + " uses compression method " + std::to_string(m.method) +
+                       " (only stored and deflated members can be read)");
+    const std::size_t at = m.local_offset;
+    if (at + 30 > zip.size() || u32(zip, at) != 0x04034b50u)
+      throw InputError(where + ": damaged ZIP archive (no local header at offset " + std::to_string(at) + ")");
+    const std::size_t data = at + 30 + u16(zip, at + 26) + u16(zip, at + 28);
+    if (data + m.compressed > zip.size()) throw InputError(where + " is truncated");
+    std::string out(m.size, '\0');
+    if (m.method == 0) {
+      if (m.compressed != m.size) throw InputError(where + ": damaged ZIP archive (stored sizes differ)");
+      std::memcpy(out.data(), zip.data() + data, m.size);
+    } else {
+      z_stream z{};
+      if (inflateInit2(&z, -MAX_WBITS) != Z_OK) throw InputError(where + ": cannot start inflating");
+      z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(zip.data() + data));
+      z.avail_in = m.compressed;
+      z.next_out = reinterpret_cast<Bytef*>(out.data());
+      z.avail_out = m.size;
+      const int rc = inflate(&z, Z_FINISH);
+      const uLong produced = z.total_out;
+      const std::string why = z.msg ? z.msg : "wrong size";
+      inflateEnd(&z);
+      if (rc != Z_STREAM_END || produced != m.size)
+        throw InputError(where + ": damaged deflate data (" + why + ")");
+    }
+    const uLong crc = ::crc32(::crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(out.data()),
+                              static_cast<uInt>(out.size()));
+    if (crc != m.crc) throw InputError(where + ": CRC-32 mismatch (damaged archive)");
+    return out;
+  }
+  throw InputError(origin + ": the archive has no member " + name);
+}
+
+}  // namespace vantage::io
