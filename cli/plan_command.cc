@@ -13,6 +13,7 @@
 #include <octomap/OcTree.h>
 
 #include "cli/commands.h"
+#include "cli/sim_setup.h"
 #include "cli/replan_support.h"
 #include "cli/survey_router.h"
 #include "core/error.h"
@@ -100,12 +101,12 @@ io::Scene sceneFromOctoMap(const std::string& path) {
   return sceneFromMesh(std::move(mesh), path);
 }
 
-io::Scene loadPrior(const std::string& path) {
+io::Scene loadPrior(const std::string& path, const io::MeshPlacement& mesh) {
   if (io::hasSuffix(path, ".vmap") || (io::hasSuffix(path, ".ot") && exists(io::mapStem(path) + ".vmap")))
     return sceneFromMap(path);
   if (io::hasSuffix(path, ".bt") || io::hasSuffix(path, ".ot")) return sceneFromOctoMap(path);
   if (!exists(path) && exists(path + ".vmap")) return sceneFromMap(path);
-  return io::loadScene(path);  // a mesh file or a bundled scene name
+  return io::loadScene(path, mesh);  // a mesh file or a bundled scene name
 }
 
 void printPlanSummary(const mission::MissionPlan& plan, const std::string& dir,
@@ -138,6 +139,7 @@ Command addPlanCommand(CLI::App& app) {
     std::string mission_file, prior, out, firmware = "px4";
     std::optional<int> views;
     int threads = 0;
+    MeshFlags mesh;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* sub = app.add_subcommand(
@@ -155,6 +157,12 @@ Command addPlanCommand(CLI::App& app) {
       "what is known of the structure: a mesh (PLY/OBJ/STL or a bundled scene name), an "
       "OctoMap .bt/.ot, or a saved Vantage map (.ot + .vmap). Without a box in the mission "
       "file the box is the prior's extents + 2 m on every side and above");
+  sub->add_option("--mesh-up", flags->mesh.up,
+                  "up axis of a mesh prior: z, or y (glTF and most OBJ exports); the prior is in the "
+                  "mission's frame (ENU metres at home) and is never moved")
+      ->capture_default_str();
+  sub->add_option("--mesh-scale", flags->mesh.scale, "metres per unit of a mesh prior (0.01 for cm)")
+      ->capture_default_str();
   sub->add_option("--out", flags->out, "output folder (created; files are replaced atomically)")
       ->required();
   sub->add_option("--views", flags->views, "viewpoint budget (mission.max_views)");
@@ -169,7 +177,9 @@ Command addPlanCommand(CLI::App& app) {
     std::optional<io::Scene> scene;
     std::optional<Box> prior_box;
     if (!flags->prior.empty()) {
-      scene = loadPrior(flags->prior);
+      MeshFlags mesh = flags->mesh;
+      mesh.frame = "file";  // a prior is in the mission's frame: never moved
+      scene = loadPrior(flags->prior, meshPlacement(mesh));
       prior_box = scene->default_box;
     }
     MissionSetup setup = loadMission(flags->mission_file, prior_box);

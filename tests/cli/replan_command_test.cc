@@ -165,6 +165,21 @@ TEST(PlanCommand, WithAMeshPriorAndNoBoxTheBoxIsThePriorPlusTwoMetres) {
   const std::string run = readBytes(dir + "/out/run.yaml");
   EXPECT_NE(run.find("box_min_m: [-4.0, -4.0, 0.0]"), std::string::npos) << run.substr(0, 400);
   EXPECT_NE(run.find("box_max_m: [4.0, 4.0, 6.0]"), std::string::npos);
+
+  // The same cube exported y up in centimetres: (x, y, z) = 0.01 (x_f, -z_f, y_f).
+  std::string obj;
+  for (int k = 0; k < 8; ++k)
+    obj += "v " + std::to_string((k & 1) ? 200 : -200) + " " + std::to_string((k & 4) ? 400 : 0) + " " +
+           std::to_string((k & 2) ? -200 : 200) + "\n";
+  for (const auto& f : faces)
+    obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+  writeFile(dir + "/cube_yup_cm.obj", obj);
+  const Outcome turned = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir +
+                                    "/cube_yup_cm.obj --mesh-up y --mesh-scale 0.01 --out " + dir + "/out2");
+  ASSERT_EQ(turned.code, 0) << turned.out;
+  const std::string run2 = readBytes(dir + "/out2/run.yaml");
+  EXPECT_NE(run2.find("box_min_m: [-4.0, -4.0, 0.0]"), std::string::npos) << run2.substr(0, 400);
+  EXPECT_NE(run2.find("box_max_m: [4.0, 4.0, 6.0]"), std::string::npos);
 }
 
 // Mission validation: each case has its own message and exit code 2.
