@@ -22,7 +22,8 @@ std::string lower(std::string s) {
   return s;
 }
 
-// A mesh as read, in the file's coordinates and in double (placeMesh stores it as float).
+// A mesh as read, in the file's coordinates and in double (readMesh places it, then stores it as
+// float).
 struct RawMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;
@@ -496,7 +497,11 @@ PlyPoints readPlyPoints(const std::string& path) {
   PlyParse p = parsePly(path, false);
   PlyPoints out;
   out.points.reserve(p.mesh.vertices.size());
-  for (const auto& v : p.mesh.vertices) out.points.push_back(v.cast<float>());
+  for (std::size_t k = 0; k < p.mesh.vertices.size(); ++k) {
+    out.points.push_back(p.mesh.vertices[k].cast<float>());
+    if (!out.points.back().allFinite())
+      throw InputError(path + ": vertex " + std::to_string(k) + " is beyond float range");
+  }
   out.comments = std::move(p.comments);
   return out;
 }

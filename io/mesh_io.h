@@ -21,7 +21,6 @@ struct MeshPlacement {
   Up up = Up::Z;        // Y: the glTF / most OBJ convention; (x, y, z) -> (x, -z, y), +90 deg about x
   double scale = 1.0;   // file units to metres: 0.01 for cm, 0.001 for mm, 0.3048 for feet
   bool on_ground = false;
-  bool isIdentity() const { return up == Up::Z && scale == 1.0 && !on_ground; }
   void validate() const;  // ConfigError unless scale is finite and > 0
 };
 const char* meshUpName(MeshPlacement::Up up);  // "z" or "y"
