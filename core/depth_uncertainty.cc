@@ -30,6 +30,8 @@ DepthModel::DepthModel(double sigma_img, double focal, double sigma_max2)
   const double eps = 2.0 * std::atan(sigma_img_px / (2.0 * focal_px));  // Eq. (10)
   cos_eps = std::cos(eps);
   sin_eps = std::sin(eps);
+  const double k = sigma_img_px / focal_px;
+  lat_per_r2 = k * k;
 }
 
 double depthVariance(const Eigen::Vector3d& x, const Eigen::Vector3d& c_i, const Eigen::Vector3d& c_k,

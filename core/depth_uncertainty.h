@@ -14,6 +14,7 @@ namespace vantage {
 struct DepthModel {
   double sigma_img_px = 1.0, focal_px = 1.0, sigma_max_sq = 1.0;
   double cos_eps = 1.0, sin_eps = 0.0;
+  double lat_per_r2 = 1.0;  // (sigma_img / f)^2: sigma_lat^2 per m^2 of squared range
   DepthModel() = default;
   DepthModel(double sigma_img_px, double focal_px, double sigma_max_sq);
 };
@@ -87,8 +88,7 @@ inline double depthVarianceOf(const Eigen::Vector3d& xi, const Eigen::Vector3d& 
 // 1 / sigma_lat^2 at squared range r2: sigma_lat^2 = r2 (sigma_img / f)^2, held in
 // [1e-12, sigma_max^2] m^2 (lateralVariance).
 inline double acrossInformation(double r2, const DepthModel& m) {
-  const double k = m.sigma_img_px / m.focal_px;
-  return 1.0 / std::min(std::max(r2 * (k * k), 1e-12), m.sigma_max_sq);
+  return 1.0 / std::min(std::max(r2 * m.lat_per_r2, 1e-12), m.sigma_max_sq);
 }
 
 // The parts of an information seen along v = x - c (r2 = |v|^2) with `along` = 1 / sigma^2 on the

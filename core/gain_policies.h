@@ -185,8 +185,7 @@ struct ExpectedUncertaintyPolicy {
     }
     if (s.firstVisit()) {
       const double r2 = (s.center() - f.view_m).squaredNorm();
-      const double k = p.depth.sigma_img_px / p.depth.focal_px;
-      const double lat = r2 * (k * k);
+      const double lat = r2 * p.depth.lat_per_r2;
       if (r.j < kClasses && lat > 1e-12 && lat < p.depth.sigma_max_sq) {
         ++f.count[r.j];
         f.p_vis[r.j] = r.p_vis;
@@ -207,8 +206,7 @@ struct ExpectedUncertaintyPolicy {
   }
   void endRay(Ray&, Frame&) const {}
   double value(const Frame& f) const {
-    const double k = p.depth.sigma_img_px / p.depth.focal_px;
-    const double per_voxel = std::log(p.depth.sigma_max_sq / (k * k));
+    const double per_voxel = std::log(p.depth.sigma_max_sq / p.depth.lat_per_r2);
     double sum = f.sum;
     for (int j = 0; j < kClasses; ++j) {
       if (f.count[j] == 0) continue;

@@ -166,11 +166,11 @@ struct SkippingWalk {
   }
   // Starts the ray o + t dir, t in [t_from, len], dir a unit vector and inv its reciprocals (any
   // value where dir is 0); false when it never reaches a voxel of the grid. The walk starts at the
-  // voxel of the point at t_from (o_key, the
-  // key of o, when t_from is 0; otherwise that voxel clamped into the grid, for a t_from where the
-  // ray enters it). The ray parameter is the distance from o, so a frame's rays share o and its
-  // key, and a ray costs no division but its reciprocals. The voxels met are computeRayKeys'(o,
-  // o + len dir) ones inside the grid, up to rounding at ties (this walk normalises no vector).
+  // voxel of the point at t_from: o_key, the key of o, when t_from is 0; otherwise that voxel
+  // clamped into the grid, for a t_from where the ray enters it. The ray parameter is the distance
+  // from o, so a frame's rays share o and its key, and a ray costs no division but its
+  // reciprocals. The voxels met are computeRayKeys'(o, o + len dir) ones inside the grid, up to
+  // rounding at ties (this walk normalises no vector).
   bool startUnit(const DdaFrame& f, const Eigen::Vector3f& o, const int o_key[3], const Eigen::Vector3f& dir,
                  const double inv[3], double t_from, double len) {
     const Eigen::Vector3f end = o + dir * static_cast<float>(len);
