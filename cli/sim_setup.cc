@@ -53,9 +53,8 @@ io::MeshPlacement meshPlacement(const MeshFlags& f) {
   } else if (f.up != "z" && f.up != "Z") {
     throw ConfigError("--mesh-up", "--mesh-up = \"" + f.up + "\": must be z or y");
   }
-  if (!(std::isfinite(f.scale) && f.scale > 0))
-    throw ConfigError("--mesh-scale", "--mesh-scale = " + formatValue(f.scale) + ": must be a finite number > 0");
   p.scale = f.scale;
+  p.validate("--mesh-scale");
   if (f.frame != "ground" && f.frame != "file")
     throw ConfigError("--mesh-frame", "--mesh-frame = \"" + f.frame + "\": must be ground or file");
   p.on_ground = f.frame == "ground";

@@ -460,8 +460,8 @@ RawMesh readRawMesh(const std::string& path) {
 
 const char* meshUpName(MeshPlacement::Up up) { return up == MeshPlacement::Up::Y ? "y" : "z"; }
 
-void MeshPlacement::validate() const {
-  if (!(std::isfinite(scale) && scale > 0)) failOption("mesh scale", scale, "must be a finite number > 0");
+void MeshPlacement::validate(const std::string& scale_field) const {
+  if (!(std::isfinite(scale) && scale > 0)) failOption(scale_field, scale, "must be a finite number > 0");
 }
 
 TriangleMesh readMesh(const std::string& path, const MeshPlacement& placement, Eigen::Vector3d* moved_by_m) {

@@ -21,7 +21,8 @@ struct MeshPlacement {
   Up up = Up::Z;        // Y: the glTF / most OBJ convention; (x, y, z) -> (x, -z, y), +90 deg about x
   double scale = 1.0;   // file units to metres: 0.01 for cm, 0.001 for mm, 0.3048 for feet
   bool on_ground = false;
-  void validate() const;  // ConfigError unless scale is finite and > 0
+  // ConfigError naming `scale_field` unless scale is finite and > 0.
+  void validate(const std::string& scale_field = "mesh scale") const;
 };
 const char* meshUpName(MeshPlacement::Up up);  // "z" or "y"
 

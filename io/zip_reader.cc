@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "io/zip_writer.h"
 
 namespace vantage::io {
 namespace {
@@ -97,9 +98,7 @@ std::string zipMember(const std::string& zip, const std::string& name, const std
       if (rc != Z_STREAM_END || produced != m.size)
         throw InputError(where + ": damaged deflate data (" + why + ")");
     }
-    const uLong crc = ::crc32(::crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(out.data()),
-                              static_cast<uInt>(out.size()));
-    if (crc != m.crc) throw InputError(where + ": CRC-32 mismatch (damaged archive)");
+    if (crc32(out) != m.crc) throw InputError(where + ": CRC-32 mismatch (damaged archive)");
     return out;
   }
   throw InputError(origin + ": the archive has no member " + name);
