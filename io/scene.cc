@@ -81,7 +81,6 @@ std::vector<BundledScene> bundledScenes() {
 std::string defaultSceneName() { return "gz_house_1"; }
 
 Scene loadScene(const std::string& name_or_file, const MeshPlacement& placement) {
-  placement.validate();
   Scene scene;
   scene.name = name_or_file;
   bool bundled = false;
