@@ -157,7 +157,7 @@ Command addHullCommand(CLI::App& app) {
       "With --scene the map is the scene's ground truth as a FULLY OBSERVED map: every voxel the\n"
       "mesh passes through and the ground layer occupied, the rest of the box free.");
   sub->add_option("--map", args->map, "saved map (stem, .ot or .vmap)");
-  sub->add_option("--scene", args->scene, "bundled scene name or mesh file (.ply, .obj, .stl)");
+  sub->add_option("--scene", args->scene, "bundled scene name or mesh file (.ply, .obj, .stl, .gltf, .glb)");
   addMeshFlags(sub, args->mesh);
   sub->add_option("--box", args->box,
                   "with --scene: exploration box xmin,ymin,zmin,xmax,ymax,zmax (m); default the "

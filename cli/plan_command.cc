@@ -154,11 +154,11 @@ Command addPlanCommand(CLI::App& app) {
       "mission file (YAML, see 'vantage config --print-defaults'); default: the defaults");
   sub->add_option(
       "--prior", flags->prior,
-      "what is known of the structure: a mesh (PLY/OBJ/STL or a bundled scene name), an "
+      "what is known of the structure: a mesh (PLY/OBJ/STL/glTF or a bundled scene name), an "
       "OctoMap .bt/.ot, or a saved Vantage map (.ot + .vmap). Without a box in the mission "
       "file the box is the prior's extents + 2 m on every side and above");
   sub->add_option("--mesh-up", flags->mesh.up,
-                  "up axis of a mesh prior: z, or y (glTF and most OBJ exports); the prior is in the "
+                  "up axis of a mesh prior: z, or y (most OBJ exports; glTF is read z up); the prior is in the "
                   "mission's frame (ENU metres at home) and is never moved")
       ->capture_default_str();
   sub->add_option("--mesh-scale", flags->mesh.scale, "metres per unit of a mesh prior (0.01 for cm)")

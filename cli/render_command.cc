@@ -84,7 +84,7 @@ Command addRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* sub = app.add_subcommand(
       "render", "Render one simulated depth frame of a scene: depth PNG (mm), JSON, world point cloud (PLY)");
-  sub->add_option("--scene", args->scene, "bundled scene name or mesh file (.ply, .obj, .stl); default " +
+  sub->add_option("--scene", args->scene, "bundled scene name or mesh file (.ply, .obj, .stl, .gltf, .glb); default " +
                                               io::defaultSceneName());
   addMeshFlags(sub, args->mesh);
   sub->add_option("--pose", args->pose, "camera position and heading: x,y,z,yaw_deg (ENU m; yaw 0 = east, CCW)")

@@ -13,6 +13,7 @@
 #include "core/check.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/gltf_reader.h"
 
 namespace vantage::io {
 namespace {
@@ -24,10 +25,7 @@ std::string lower(std::string s) {
 
 // A mesh as read, in the file's coordinates and in double (readMesh places it, then stores it as
 // float).
-struct RawMesh {
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> triangles;
-};
+using detail::RawMesh;
 
 // Checks shared by PLY and OBJ once the mesh is assembled: `face_of_index` names the file's face
 // of each raw index; `index_base` is added to indices in messages (OBJ counts from 1).
@@ -453,7 +451,8 @@ RawMesh readRawMesh(const std::string& path) {
   if (ext == ".ply") return readPly(path);
   if (ext == ".obj") return readObj(path);
   if (ext == ".stl") return readStl(path);
-  throw InputError(path + ": unknown mesh format \"" + ext + "\" (supported: .ply, .obj, .stl)");
+  if (ext == ".gltf" || ext == ".glb") return detail::readGltf(path);
+  throw InputError(path + ": unknown mesh format \"" + ext + "\" (supported: .ply, .obj, .stl, .gltf, .glb)");
 }
 
 }  // namespace

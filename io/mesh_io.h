@@ -1,6 +1,7 @@
 #pragma once
 // Triangle meshes from files: PLY (ascii, binary little and big endian), OBJ, STL (ascii and
-// binary). Metres, z up, as stored. Polygons are split into triangle fans.
+// binary), glTF 2.0 (.gltf, .glb; io/gltf_reader.h). Polygons are split into triangle fans. Read
+// as stored, except glTF, which is y up by its specification and is read turned to z up.
 
 #include <string>
 #include <vector>
@@ -18,7 +19,8 @@ namespace vantage::io {
 // (UTM: millions of metres from its origin) keeps its detail.
 struct MeshPlacement {
   enum class Up { Z, Y };
-  Up up = Up::Z;        // Y: the glTF / most OBJ convention; (x, y, z) -> (x, -z, y), +90 deg about x
+  Up up = Up::Z;        // Y: the common OBJ convention; (x, y, z) -> (x, -z, y), +90 deg about x
+                        // (glTF files are turned by the reader already: leave Z for them)
   double scale = 1.0;   // file units to metres: 0.01 for cm, 0.001 for mm, 0.3048 for feet
   bool on_ground = false;
   // ConfigError naming `scale_field` unless scale is finite and > 0.
@@ -26,7 +28,7 @@ struct MeshPlacement {
 };
 const char* meshUpName(MeshPlacement::Up up);  // "z" or "y"
 
-// Reads a mesh; the format comes from the extension (.ply, .obj, .stl, any case), placed by
+// Reads a mesh; the format comes from the extension (.ply, .obj, .stl, .gltf, .glb, any case), placed by
 // `placement`; `moved_by_m` (if given) receives the translation that placing added. InputError
 // naming the file for: unknown format, unreadable or truncated file, malformed header or line,
 // no triangles, a non-finite coordinate, a vertex index out of range.

@@ -230,9 +230,9 @@ TEST_F(MeshIoTest, IndicesOutOfRangeAreRejected) {
 
 TEST_F(MeshIoTest, UnknownFormatIsRejected) {
   const std::string p = write("scene.xyz", "0 0 0\n");
-  EXPECT_EQ(errorOf(p), p + ": unknown mesh format \".xyz\" (supported: .ply, .obj, .stl)");
+  EXPECT_EQ(errorOf(p), p + ": unknown mesh format \".xyz\" (supported: .ply, .obj, .stl, .gltf, .glb)");
   const std::string q = write("noext", "0 0 0\n");
-  EXPECT_EQ(errorOf(q), q + ": unknown mesh format \"\" (supported: .ply, .obj, .stl)");
+  EXPECT_EQ(errorOf(q), q + ": unknown mesh format \"\" (supported: .ply, .obj, .stl, .gltf, .glb)");
   const std::string r = write("ply_but_not.ply", "solid x\n");
   EXPECT_EQ(errorOf(r), r + ": not a PLY file (the first line is not \"ply\")");
   const std::string f = write("format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n");
