@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include <GeographicLib/Geodesic.hpp>
 #include <nlohmann/json.hpp>
 
 #include "core/check.h"
@@ -107,6 +108,32 @@ bool findGeoJsonRing(const nlohmann::json& j, const std::string& origin, std::ve
   return false;
 }
 
+// A QGroundControl polygon: [[lat, lon], ...] (lat first, unlike GeoJSON).
+std::vector<LatLon> qgcRing(const nlohmann::json& ring, const std::string& where) {
+  if (!ring.is_array()) throw InputError(where + " is not an array of [latitude, longitude]");
+  std::vector<LatLon> out;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const nlohmann::json& p = ring[i];
+    if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError(where + "[" + std::to_string(i) + "] is not [latitude, longitude]");
+    out.push_back(checkedLatLon(p[0].get<double>(), p[1].get<double>(), where, i));
+  }
+  return out;
+}
+
+// The polygon inscribed in a geodesic circle: 72 vertices on it, so the polygon lies inside.
+std::vector<LatLon> inscribedPolygon(const LatLon& centre, double radius_m) {
+  constexpr int kVertices = 72;
+  std::vector<LatLon> out;
+  for (int k = 0; k < kVertices; ++k) {
+    double lat = 0, lon = 0;
+    GeographicLib::Geodesic::WGS84().Direct(centre.latitude_deg, centre.longitude_deg, -360.0 * k / kVertices,
+                                            radius_m, lat, lon);
+    out.push_back({lat, lon});
+  }
+  return out;
+}
+
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
@@ -193,6 +220,64 @@ std::vector<LatLon> parseGeoJsonPolygon(const std::string& text, const std::stri
   return out;
 }
 
+std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string& origin) {
+  using nlohmann::json;
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(origin + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || j.value("fileType", std::string()) != "Plan")
+    throw InputError(origin + ": not a QGroundControl plan (fileType is not \"Plan\")");
+  // The geofence: inclusion polygons and circles; an exclusion zone cannot be kept.
+  std::vector<std::pair<std::string, std::vector<LatLon>>> fences;
+  const json fence = j.value("geoFence", json::object());
+  for (const char* kind : {"polygons", "circles"}) {
+    const json list = fence.is_object() ? fence.value(kind, json::array()) : json::array();
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string where = origin + ": geoFence." + kind + "[" + std::to_string(k) + "]";
+      const json& f = list[k];
+      if (!f.is_object() || !f.contains("inclusion") || !f.at("inclusion").is_boolean())
+        throw InputError(where + " has no boolean \"inclusion\"");
+      if (!f.at("inclusion").get<bool>())
+        throw InputError(where + " is an exclusion zone, which Vantage cannot keep out of: draw the flight area "
+                                 "as one inclusion polygon without exclusion zones");
+      if (std::string(kind) == "polygons") {
+        fences.emplace_back(where, qgcRing(f.value("polygon", json()), where + ".polygon"));
+        continue;
+      }
+      const json c = f.value("circle", json());
+      const json centre = c.is_object() ? c.value("center", json()) : json();
+      const json radius = c.is_object() ? c.value("radius", json()) : json();
+      if (!radius.is_number() || !(radius.get<double>() > 0) || !std::isfinite(radius.get<double>()))
+        throw InputError(where + ".circle.radius must be a number > 0 (metres)");
+      const std::vector<LatLon> at = qgcRing(json::array({centre}), where + ".circle.center");
+      fences.emplace_back(where, inscribedPolygon(at[0], radius.get<double>()));
+    }
+  }
+  if (fences.size() > 1)
+    throw InputError(origin + ": the geofence has " + std::to_string(fences.size()) +
+                     " inclusion zones; Vantage flies inside one: keep one polygon or circle");
+  if (fences.size() == 1) return fences[0].second;
+  // No geofence: the area of the plan's one survey or structure scan.
+  std::vector<std::vector<LatLon>> areas;
+  const json mission = j.value("mission", json::object());
+  const json items = mission.is_object() ? mission.value("items", json::array()) : json::array();
+  for (std::size_t k = 0; k < items.size(); ++k)
+    if (items[k].is_object() && items[k].value("type", std::string()) == "ComplexItem" &&
+        items[k].contains("polygon"))
+      areas.push_back(qgcRing(items[k].at("polygon"),
+                              origin + ": mission.items[" + std::to_string(k) + "].polygon"));
+  if (areas.size() > 1)
+    throw InputError(origin + ": no geofence, and " + std::to_string(areas.size()) +
+                     " survey or structure-scan polygons: draw the flight area as a geofence polygon");
+  if (areas.empty())
+    throw InputError(origin + ": no geofence inclusion polygon or circle, and no survey or structure-scan "
+                              "polygon: draw the flight area in QGroundControl's GeoFence tab");
+  return areas[0];
+}
+
 std::vector<LatLon> readPolygonFile(const std::string& path) {
   const std::string text = readFile(path);
   if (hasSuffix(path, ".kml")) return parseKmlPolygon(text, path);
@@ -209,12 +294,14 @@ std::vector<LatLon> readPolygonFile(const std::string& path) {
     return parseKmlPolygon(zipMember(text, member, path), path + " (" + member + ")");
   }
   if (hasSuffix(path, ".geojson") || hasSuffix(path, ".json")) return parseGeoJsonPolygon(text, path);
-  throw InputError(path + ": unknown polygon file type: use .kml, .kmz, .geojson or .json");
+  if (hasSuffix(path, ".plan")) return parseQgcPlanArea(text, path);
+  throw InputError(path + ": unknown polygon file type: use .kml, .kmz, .geojson, .json or .plan");
 }
 
 std::vector<LatLon> readPolygonSpec(const std::string& spec) {
   std::error_code ec;
   if (hasSuffix(spec, ".kml") || hasSuffix(spec, ".kmz") || hasSuffix(spec, ".geojson") || hasSuffix(spec, ".json") ||
+      hasSuffix(spec, ".plan") ||
       std::filesystem::is_regular_file(spec, ec))
     return readPolygonFile(spec);
   return parseLatLonList(spec, "flight area \"" + spec + "\"");

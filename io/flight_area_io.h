@@ -1,7 +1,8 @@
 #pragma once
 // The flight area as a lat/lon polygon: an inline list, a KML file (Polygon / LinearRing, e.g.
-// drawn in Google Earth; or a KMZ archive of one, Google Earth's default) or a GeoJSON file (Polygon / MultiPolygon, first ring; Feature,
-// FeatureCollection), converted to a local ENU polygon at the home point.
+// drawn in Google Earth; or a KMZ archive of one, Google Earth's default), a GeoJSON file
+// (Polygon / MultiPolygon, first ring; Feature, FeatureCollection) or a QGroundControl plan (its
+// geofence), converted to a local ENU polygon at the home point.
 
 #include <string>
 #include <vector>
@@ -24,10 +25,16 @@ std::vector<LatLon> parseLatLonList(const std::string& text, const std::string& 
 std::vector<LatLon> parseKmlPolygon(const std::string& text, const std::string& origin);
 // The first ring of the first Polygon / MultiPolygon of a GeoJSON document ([lon, lat] pairs).
 std::vector<LatLon> parseGeoJsonPolygon(const std::string& text, const std::string& origin);
-// By file extension: .kml, .kmz (its doc.kml, else its first .kml), .geojson / .json. InputError
-// when unreadable or malformed.
+// The flight area of a QGroundControl .plan: its geofence's one inclusion polygon, or its one
+// inclusion circle as the inscribed 72-gon (vertices on the geodesic circle, WGS84); without a
+// geofence, the polygon of its one survey or structure scan. InputError for an exclusion zone
+// (Vantage cannot keep out of one), several candidates, or none.
+std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string& origin);
+// By file extension: .kml, .kmz (its doc.kml, else its first .kml), .geojson / .json, .plan
+// (QGroundControl). InputError when unreadable or malformed.
 std::vector<LatLon> readPolygonFile(const std::string& path);
-// A file path (when the file exists or the name ends with .kml/.geojson/.json), else an inline list.
+// A file path (when the file exists or the name ends with .kml/.kmz/.geojson/.json/.plan), else an
+// inline list.
 std::vector<LatLon> readPolygonSpec(const std::string& spec);
 
 // Drops a closing vertex equal to the first and consecutive duplicates, converts to local ENU

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "export_test_plan.h"
 #include "io/atomic_file.h"
+#include "io/export_qgc.h"
 #include "io/zip_reader.h"
 #include "io/zip_writer.h"
 
@@ -195,6 +196,82 @@ TEST(FlightAreaIo, MalformedFilesNameTheFile) {
     EXPECT_EQ(std::string(e.what()).rfind(json + ": not valid JSON", 0), 0u) << e.what();
   }
   EXPECT_THROW(readPolygonFile("/nonexistent/area.kml"), InputError);
+}
+
+// A geofence as QGroundControl saves it (QGCFencePolygon: version, inclusion, [lat, lon] pairs),
+// beside an empty mission.
+std::string qgcPlan(const std::string& polygons, const std::string& circles, const std::string& items = "") {
+  return R"({"fileType": "Plan", "groundStation": "QGroundControl", "version": 1,
+  "mission": {"version": 2, "firmwareType": 12, "vehicleType": 2, "cruiseSpeed": 15, "hoverSpeed": 5,
+              "plannedHomePosition": [50.726, 7.0863, 60], "items": [)" + items + R"(]},
+  "geoFence": {"version": 2, "polygons": [)" + polygons + R"(], "circles": [)" + circles + R"(]},
+  "rallyPoints": {"version": 2, "points": []}})";
+}
+std::string errorOfPlan(const std::string& text) {
+  const std::string path = writeTemp("area.plan", text);
+  try {
+    readPolygonFile(path);
+  } catch (const InputError& e) {
+    return std::string(e.what()).substr(path.size());
+  }
+  return "no error";
+}
+
+TEST(FlightAreaIo, QgcPlanGivesItsGeofence) {
+  const std::string path = writeTemp("fence.plan", qgcPlan(R"({"inclusion": true, "version": 1, "polygon":
+      [[50.7258, 7.0860], [50.7258, 7.0866], [50.7262, 7.0866], [50.7262, 7.0860]]})", ""));
+  const std::vector<LatLon> ring = readPolygonSpec(path);
+  ASSERT_EQ(ring.size(), 4u);
+  EXPECT_DOUBLE_EQ(ring[1].latitude_deg, 50.7258);  // QGC writes latitude first
+  EXPECT_DOUBLE_EQ(ring[1].longitude_deg, 7.0866);
+
+  // A plan we exported: its geofence is the plan's flight area (a 60 m square around home).
+  const std::string ours = test::tempDir("area") + "/ours.plan";
+  writeQgcPlan(test::squarePlan(), Firmware::Px4, ours);
+  const std::vector<Eigen::Vector2d> local = polygonToLocal(readPolygonFile(ours), frame(), ours);
+  ASSERT_EQ(local.size(), 4u);
+  const Eigen::Vector2d corners[4] = {{-30, -30}, {30, -30}, {30, 30}, {-30, 30}};
+  for (int k = 0; k < 4; ++k) EXPECT_LT((local[k] - corners[k]).norm(), 1e-6) << k;
+}
+
+TEST(FlightAreaIo, QgcCircleIsItsInscribedPolygonAndSurveysServeWithoutFence) {
+  // An inclusion circle of 50 m around home: 72 vertices 50 m from the centre (the geodesic
+  // circle, measured here in the local ENU frame: the two agree far below a millimetre at 50 m).
+  const std::string circle = writeTemp("circle.plan", qgcPlan("", R"({"inclusion": true, "version": 1,
+      "circle": {"center": [50.726, 7.0863], "radius": 50}})"));
+  const std::vector<Eigen::Vector2d> ring = polygonToLocal(readPolygonFile(circle), frame(), circle);
+  ASSERT_EQ(ring.size(), 72u);
+  for (const auto& v : ring) EXPECT_NEAR(v.norm(), 50.0, 1e-3);
+  EXPECT_NEAR(ring[0].x(), 0.0, 1e-6);  // the first vertex due north
+  EXPECT_NEAR(ring[0].y(), 50.0, 1e-3);
+  // No geofence: the polygon of the plan's survey.
+  const std::string survey = writeTemp("survey.plan", qgcPlan("", "", R"({"type": "ComplexItem",
+      "complexItemType": "survey", "version": 5, "polygon": [[50.7258, 7.0860], [50.7258, 7.0866],
+      [50.7262, 7.0866]], "TransectStyleComplexItem": {}})"));
+  const std::vector<LatLon> tri = readPolygonFile(survey);
+  ASSERT_EQ(tri.size(), 3u);
+  EXPECT_DOUBLE_EQ(tri[2].latitude_deg, 50.7262);
+}
+
+TEST(FlightAreaIo, QgcPlansWithoutOneInclusionZoneAreRefused) {
+  const std::string fence = R"({"inclusion": true, "version": 1, "polygon": [[50.7258, 7.0860], [50.7258, 7.0866],
+      [50.7262, 7.0866]]})";
+  const std::string exclusion = R"({"inclusion": false, "version": 1, "polygon": [[50.7259, 7.0861], [50.7259, 7.0862],
+      [50.7260, 7.0862]]})";
+  EXPECT_EQ(errorOfPlan(qgcPlan(fence + "," + exclusion, "")),
+            ": geoFence.polygons[1] is an exclusion zone, which Vantage cannot keep out of: draw the flight area as "
+            "one inclusion polygon without exclusion zones");
+  EXPECT_EQ(errorOfPlan(qgcPlan(fence + "," + fence, "")),
+            ": the geofence has 2 inclusion zones; Vantage flies inside one: keep one polygon or circle");
+  EXPECT_EQ(errorOfPlan(qgcPlan("", "")),
+            ": no geofence inclusion polygon or circle, and no survey or structure-scan polygon: draw the flight "
+            "area in QGroundControl's GeoFence tab");
+  EXPECT_EQ(errorOfPlan(qgcPlan("", R"({"inclusion": true, "circle": {"center": [50.7, 7.0], "radius": -5}})")),
+            ": geoFence.circles[0].circle.radius must be a number > 0 (metres)");
+  EXPECT_EQ(errorOfPlan(qgcPlan(R"({"inclusion": true, "polygon": [[50.7, 7.0], [95.0, 7.0], [50.8, 7.1]]})", "")),
+            ": geoFence.polygons[0].polygon: vertex 1 (lat 95, lon 7) is out of range: latitude must be in [-90, 90], "
+            "longitude in [-180, 180]");
+  EXPECT_EQ(errorOfPlan(R"({"fileType": "Mission"})"), ": not a QGroundControl plan (fileType is not \"Plan\")");
 }
 
 TEST(FlightAreaIo, BoxFromPolygon) {
