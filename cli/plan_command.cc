@@ -4,6 +4,7 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "core/error.h"
 #include "core/flight_area.h"
 #include "io/atomic_file.h"
+#include "io/geodetic.h"
 #include "io/map_io.h"
 #include "io/scene.h"
 #include "io/sim_sensor.h"
@@ -101,12 +103,33 @@ io::Scene sceneFromOctoMap(const std::string& path) {
   return sceneFromMesh(std::move(mesh), path);
 }
 
+bool isVantageMap(const std::string& path) {
+  return io::hasSuffix(path, ".vmap") || (io::hasSuffix(path, ".ot") && exists(io::mapStem(path) + ".vmap")) ||
+         (!exists(path) && exists(path + ".vmap"));
+}
+bool isMapPrior(const std::string& path) {
+  return isVantageMap(path) || io::hasSuffix(path, ".bt") || io::hasSuffix(path, ".ot");
+}
+
 io::Scene loadPrior(const std::string& path, const io::MeshPlacement& mesh) {
-  if (io::hasSuffix(path, ".vmap") || (io::hasSuffix(path, ".ot") && exists(io::mapStem(path) + ".vmap")))
-    return sceneFromMap(path);
-  if (io::hasSuffix(path, ".bt") || io::hasSuffix(path, ".ot")) return sceneFromOctoMap(path);
-  if (!exists(path) && exists(path + ".vmap")) return sceneFromMap(path);
+  if (isVantageMap(path)) return sceneFromMap(path);
+  if (isMapPrior(path)) return sceneFromOctoMap(path);
   return io::loadScene(path, mesh);  // a mesh file or a bundled scene name
+}
+
+// ConfigError unless the georeferenced prior lies within the mission's reach of home (half the
+// distance flown in the time limit): a wrong zone, offset or home puts it kilometres away.
+void checkPriorReach(const io::Scene& prior, const mission::Config& c, const std::string& path) {
+  const Eigen::Vector2d home = c.mission.start_m.head<2>();
+  const Eigen::Vector2d nearest =
+      home.cwiseMax(prior.mesh_bounds.min_m.head<2>()).cwiseMin(prior.mesh_bounds.max_m.head<2>());
+  const double distance_m = (nearest - home).norm();
+  const double reach_m = 0.5 * c.mission.cruise_speed_mps * c.mission.time_limit_s;
+  if (distance_m > reach_m)
+    throw InputError(path + ": the georeferenced prior lies " + formatValue(std::round(distance_m)) +
+                     " m from home, beyond the mission's reach (mission.cruise_speed_mps * "
+                     "mission.time_limit_s / 2 = " + formatValue(std::round(reach_m)) +
+                     " m): check --prior-utm, --prior-offset and the home point");
 }
 
 void printPlanSummary(const mission::MissionPlan& plan, const std::string& dir,
@@ -136,7 +159,7 @@ void printPlanSummary(const mission::MissionPlan& plan, const std::string& dir,
 
 Command addPlanCommand(CLI::App& app) {
   struct Flags {
-    std::string mission_file, prior, out, firmware = "px4";
+    std::string mission_file, prior, prior_utm, prior_offset, out, firmware = "px4";
     std::optional<int> views;
     int threads = 0;
     MeshFlags mesh;
@@ -159,10 +182,19 @@ Command addPlanCommand(CLI::App& app) {
       "file the box is the prior's extents + 2 m on every side and above");
   sub->add_option("--mesh-up", flags->mesh.up,
                   "up axis of a mesh prior: z, or y (most OBJ exports; glTF is read z up); the prior is in the "
-                  "mission's frame (ENU metres at home) and is never moved")
+                  "mission's frame (ENU metres, the home point at mission.start_m) and is never moved, "
+                  "unless georeferenced (--prior-utm)")
       ->capture_default_str();
   sub->add_option("--mesh-scale", flags->mesh.scale, "metres per unit of a mesh prior (0.01 for cm)")
       ->capture_default_str();
+  sub->add_option("--prior-utm", flags->prior_utm,
+                  "the mesh prior is georeferenced in this UTM zone of WGS84 (32N, 33S or EPSG:32632): "
+                  "x easting, y northing, z height in the home altitude's datum (AMSL); it is converted "
+                  "to the mission's frame, and without mission.start_m in the mission file the vehicle "
+                  "starts at the home point");
+  sub->add_option("--prior-offset", flags->prior_offset,
+                  "E,N,H metres added to the prior's coordinates before --prior-utm (the offset a "
+                  "photogrammetry export stores beside a shifted model)");
   sub->add_option("--out", flags->out, "output folder (created; files are replaced atomically)")
       ->required();
   sub->add_option("--views", flags->views, "viewpoint budget (mission.max_views)");
@@ -175,14 +207,40 @@ Command addPlanCommand(CLI::App& app) {
   command.run = [flags]() {
     const io::Firmware firmware = io::parseFirmware(flags->firmware, "--firmware");
     std::optional<io::Scene> scene;
-    std::optional<Box> prior_box;
+    PriorBox prior;
+    if (flags->prior.empty() && !(flags->prior_utm.empty() && flags->prior_offset.empty()))
+      throw ConfigError("--prior-utm", "--prior-utm and --prior-offset need a mesh --prior");
+    if (!flags->prior_offset.empty() && flags->prior_utm.empty())
+      throw ConfigError("--prior-offset", "--prior-offset applies with --prior-utm only");
     if (!flags->prior.empty()) {
-      MeshFlags mesh = flags->mesh;
-      mesh.frame = "file";  // a prior is in the mission's frame: never moved
-      scene = loadPrior(flags->prior, meshPlacement(mesh));
-      prior_box = scene->default_box;
+      prior = [&](mission::Config& config, bool& start_given) -> std::optional<Box> {
+        MeshFlags mesh = flags->mesh;
+        mesh.frame = "file";  // a prior is in the mission's frame: never moved
+        io::MeshPlacement placement = meshPlacement(mesh);
+        const bool georeferenced = !flags->prior_utm.empty();
+        if (georeferenced) {
+          if (isMapPrior(flags->prior))
+            throw ConfigError("--prior-utm", "--prior-utm applies to a mesh prior; " + flags->prior +
+                                                 " is a map, already in the mission's frame");
+          const io::UtmZone zone = io::parseUtmZone(flags->prior_utm, "--prior-utm");
+          Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+          if (!flags->prior_offset.empty()) {
+            const std::vector<double> o = parseNumbers(flags->prior_offset, "--prior-offset", 3);
+            offset = Eigen::Vector3d(o[0], o[1], o[2]);
+          }
+          if (!start_given) {  // the vehicle takes off at the home point
+            config.mission.start_m = Eigen::Vector3d::Zero();
+            start_given = true;
+          }
+          placement.to_world = io::utmToWorld(io::GeodeticFrame(config.home), zone, offset,
+                                              config.mission.start_m.head<2>(), flags->prior);
+        }
+        scene = loadPrior(flags->prior, placement);
+        if (georeferenced) checkPriorReach(*scene, config, flags->prior);
+        return scene->default_box;
+      };
     }
-    MissionSetup setup = loadMission(flags->mission_file, prior_box);
+    MissionSetup setup = loadMission(flags->mission_file, prior);
     if (flags->views) {
       setup.config.mission.max_views = *flags->views;
       setup.config.validate();
@@ -200,7 +258,9 @@ Command addPlanCommand(CLI::App& app) {
       const mission::MissionResult r = explorer.run();
       plan = r.plan;
       if (setup.polygon_m.size() >= 3) plan.geofence_m = setup.polygon_m;
-      what = std::string("exploration simulated on the prior ") + flags->prior + ": " +
+      what = std::string("exploration simulated on the prior ") + flags->prior +
+             (flags->prior_utm.empty() ? "" : " (from UTM " + io::parseUtmZone(flags->prior_utm, "--prior-utm").name() + ")") +
+             ": " +
              mission::statusName(r.status) + " (" + r.reason + ")";
     }
     writePlanOutputs(plan, config, flags->out, firmware);

@@ -59,6 +59,10 @@ void checkMission(const MissionSetup& s) {
 }
 
 MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box) {
+  return loadMission(path, PriorBox([&](mission::Config&, bool&) { return prior_box; }));
+}
+
+MissionSetup loadMission(const std::string& path, const PriorBox& prior) {
   MissionSetup s;
   std::string text;
   const std::string name = path == "-" ? "<stdin>" : path;
@@ -69,6 +73,7 @@ MissionSetup loadMission(const std::string& path, const std::optional<Box>& prio
     s.box_given = keys.count("mission.box_min_m") + keys.count("mission.box_max_m") > 0;
     start_given = keys.count("mission.start_m") > 0;
   }
+  const std::optional<Box> prior_box = prior ? prior(s.config, start_given) : std::nullopt;
   const bool polygon = !s.config.area.polygon_file.empty() || !s.config.area.polygon_latlon.empty();
   if (!s.box_given && !polygon && prior_box) {
     s.config.mission.box = *prior_box;

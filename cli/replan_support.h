@@ -2,6 +2,7 @@
 // What plan, integrate, next and session share: the mission file with its flight area checks,
 // maps on disk, frame files, the vehicle state and the JSON of a decision.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,11 @@ struct MissionSetup {
 // ground (box_max_m z <= 0), a time limit shorter than take-off and landing (2 * min_altitude_m /
 // cruise_speed_mps + reserve_s), a home (start) outside the flight area.
 MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box = {});
+// The same with the prior's box from `prior`, called once the file is read (before any default
+// box or start): it sees the file's home and start (start_given: the file set mission.start_m)
+// and may fix the start itself, setting start_given (a georeferenced prior starts at home).
+using PriorBox = std::function<std::optional<Box>(mission::Config& config, bool& start_given)>;
+MissionSetup loadMission(const std::string& path, const PriorBox& prior);
 
 // The operator checks of loadMission on an already resolved setup (ConfigError).
 void checkMission(const MissionSetup& setup);

@@ -469,6 +469,7 @@ TriangleMesh readMesh(const std::string& path, const MeshPlacement& placement, E
   for (auto& v : raw.vertices) {
     v *= placement.scale;
     if (placement.up == MeshPlacement::Up::Y) v = Eigen::Vector3d(v.x(), -v.z(), v.y());  // +90 deg about x
+    if (placement.to_world) v = placement.to_world(v);
   }
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();
   if (placement.on_ground) {

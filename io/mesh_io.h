@@ -3,6 +3,7 @@
 // binary), glTF 2.0 (.gltf, .glb; io/gltf_reader.h). Polygons are split into triangle fans. Read
 // as stored, except glTF, which is y up by its specification and is read turned to z up.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct MeshPlacement {
                         // (glTF files are turned by the reader already: leave Z for them)
   double scale = 1.0;   // file units to metres: 0.01 for cm, 0.001 for mm, 0.3048 for feet
   bool on_ground = false;
+  // When set, maps each scaled and turned vertex to world coordinates, in double (e.g. a mesh in
+  // UTM to the mission's frame: io::utmToWorld), before the move to the ground.
+  std::function<Eigen::Vector3d(const Eigen::Vector3d&)> to_world;
   // ConfigError naming `scale_field` unless scale is finite and > 0.
   void validate(const std::string& scale_field = "mesh scale") const;
 };

@@ -91,10 +91,11 @@ Scene loadScene(const std::string& name_or_file, const MeshPlacement& placement)
     for (const auto& s : bundledScenes()) {
       names += (names.empty() ? "" : ", ") + s.name;
       if (s.name == name_or_file) {
-        if (placement.up != MeshPlacement::Up::Z || placement.scale != 1.0)
+        if (placement.up != MeshPlacement::Up::Z || placement.scale != 1.0 || placement.to_world)
           throw ConfigError("mesh placement", "scene \"" + s.name +
-                                                  "\" is bundled: a mesh scale or up axis applies to mesh files "
-                                                  "only (the bundled scenes are in metres, z up, on the ground)");
+                                                  "\" is bundled: a mesh scale, up axis or georeference applies to "
+                                                  "mesh files only (the bundled scenes are in metres, z up, on the "
+                                                  "ground)");
         scene.mesh = readMesh(s.path);
         scene.default_box = s.suggested_box;
         bundled = true;
@@ -102,7 +103,7 @@ Scene loadScene(const std::string& name_or_file, const MeshPlacement& placement)
     }
     if (!bundled)
       throw InputError("scene \"" + name_or_file + "\": neither a bundled scene (" + names +
-                       ") nor a mesh file (.ply, .obj, .stl)");
+                       ") nor a mesh file (.ply, .obj, .stl, .gltf, .glb)");
   } else {
     scene.mesh = readMesh(name_or_file, placement, &scene.moved_by_m);
     scene.placement = placement;

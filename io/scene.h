@@ -39,7 +39,7 @@ struct Scene {
   Eigen::Vector3d moved_by_m = Eigen::Vector3d::Zero();  // world = file (scaled, turned) + this
 };
 
-// `name_or_file`: a bundled scene name, or a path to a PLY/OBJ/STL file, read with `placement`.
+// `name_or_file`: a bundled scene name, or a path to a PLY/OBJ/STL/glTF file, read with `placement`.
 // The bundled scenes are already in the frame that on_ground gives (metres, z up, on the ground,
 // centred): a placement other than the default or on_ground alone is a ConfigError for them.
 // InputError when neither a name nor a readable mesh.

@@ -66,7 +66,8 @@ struct MissionOptions {
   }
 };
 
-// The geodetic origin of the local ENU frame (the home point, WGS84).
+// The home point, WGS84: the take-off and landing point mission.start_m. The world frame is ENU
+// at home (GeographicLib's LocalCartesian), shifted so that home is at start_m's x and y.
 struct HomeOptions {
   double latitude_deg = 50.7260;    // example: a field near Bonn
   double longitude_deg = 7.0863;

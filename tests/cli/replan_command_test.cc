@@ -19,6 +19,7 @@
 
 #include "core/voxel_grid.h"
 #include "io/frame_io.h"
+#include "io/geodetic.h"
 #include "io/map_io.h"
 #include "io/pcd_io.h"
 #include "tests/cli/run_vantage.h"
@@ -180,6 +181,89 @@ TEST(PlanCommand, WithAMeshPriorAndNoBoxTheBoxIsThePriorPlusTwoMetres) {
   const std::string run2 = readBytes(dir + "/out2/run.yaml");
   EXPECT_NE(run2.find("box_min_m: [-4.0, -4.0, 0.0]"), std::string::npos) << run2.substr(0, 400);
   EXPECT_NE(run2.find("box_max_m: [4.0, 4.0, 6.0]"), std::string::npos);
+}
+
+// The three numbers of "key: [a, b, c]" in run.yaml.
+Eigen::Vector3d yamlVector(const std::string& yaml, const std::string& key) {
+  const auto at = yaml.find(key + ": [");
+  Eigen::Vector3d v = Eigen::Vector3d::Constant(NAN);
+  if (at != std::string::npos) std::sscanf(yaml.c_str() + at + key.size() + 3, "%lf, %lf, %lf", &v.x(), &v.y(), &v.z());
+  return v;
+}
+
+TEST(PlanCommand, AUtmPriorIsPlacedAroundTheHomePoint) {
+  const std::string dir = tempDir("plan_utm");
+  // A 10 x 10 x 8 m box in UTM 32N a few tens of metres north-east of the default home (50.7260,
+  // 7.0863, 60 m AMSL), heights AMSL; its corners' WGS84 coordinates are proj4js's (an
+  // independent UTM implementation).
+  const double utm[4][2] = {{364950, 5621120}, {364960, 5621120}, {364950, 5621130}, {364960, 5621130}};
+  const double wgs84[4][2] = {{50.7261638515, 7.0865476436}, {50.7261661759, 7.0866892441},
+                              {50.7262537306, 7.0865439815}, {50.7262560550, 7.0866855822}};
+  std::string obj;
+  for (int k = 0; k < 8; ++k)
+    obj += "v " + std::to_string(utm[k & 3][0]) + " " + std::to_string(utm[k & 3][1]) + " " +
+           std::to_string(k & 4 ? 68 : 60) + "\n";
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& f : faces)
+    obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+  writeFile(dir + "/utm.obj", obj);
+  writeFile(dir + "/m.yaml",
+            "mission:\n  max_views: 2\ncamera:\n  render_image_size_px: 32\n  frame_rate_hz: 0.5\n"
+            "candidates:\n  count: 10\ngain:\n  rays_per_axis: 16\n");
+  const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir + "/utm.obj --prior-utm 32N --out " +
+                               dir + "/out");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // The vehicle starts at the home point, the world frame's origin (the mission sets no start),
+  // and the box is the corners' ENU bounds + 2 m (z from the ground).
+  const vantage::io::GeodeticFrame frame(50.7260, 7.0863, 60.0);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d c = frame.toLocal(wgs84[k & 3][0], wgs84[k & 3][1], k & 4 ? 68.0 : 60.0);
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  const std::string run = readBytes(dir + "/out/run.yaml");
+  EXPECT_LT(yamlVector(run, "start_m").norm(), 1e-9) << run.substr(0, 600);
+  const Eigen::Vector3d box_lo(lo.x() - 2, lo.y() - 2, std::min(0.0, lo.z())), box_hi = hi + Eigen::Vector3d(2, 2, 2);
+  EXPECT_LT((yamlVector(run, "box_min_m") - box_lo).cwiseAbs().maxCoeff(), 1e-3) << yamlVector(run, "box_min_m");
+  EXPECT_LT((yamlVector(run, "box_max_m") - box_hi).cwiseAbs().maxCoeff(), 1e-3) << yamlVector(run, "box_max_m");
+  EXPECT_GT(box_lo.x(), 10.0);  // the box is where the building is, not at the origin
+  EXPECT_GT(box_lo.y(), 10.0);
+
+  // The same model shifted by an offset, as photogrammetry exports store it.
+  std::string shifted;
+  for (int k = 0; k < 8; ++k)
+    shifted += "v " + std::to_string(utm[k & 3][0] - 364900) + " " + std::to_string(utm[k & 3][1] - 5621100) + " " +
+               std::to_string(k & 4 ? 8 : 0) + "\n";
+  shifted += obj.substr(obj.find("f "));
+  writeFile(dir + "/shifted.obj", shifted);
+  const Outcome o = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir +
+                               "/shifted.obj --prior-utm EPSG:32632 --prior-offset 364900,5621100,60 --out " + dir +
+                               "/out2");
+  ASSERT_EQ(o.code, 0) << o.out;
+  const std::string run2 = readBytes(dir + "/out2/run.yaml");
+  EXPECT_LT((yamlVector(run2, "box_min_m") - box_lo).cwiseAbs().maxCoeff(), 1e-3);
+
+  // The wrong zone puts the model 6 deg of longitude, 423 km, away: refused, naming the reach
+  // (1 m/s for 1200 s by default).
+  const Outcome far = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir + "/utm.obj --prior-utm 31N --out " +
+                                 dir + "/out3");
+  EXPECT_EQ(far.code, 3) << far.out;
+  EXPECT_NE(errorLine(far.out).find("/utm.obj: the georeferenced prior lies "), std::string::npos) << far.out;
+  EXPECT_NE(errorLine(far.out).find(" m from home, beyond the mission's reach (mission.cruise_speed_mps * "
+                                    "mission.time_limit_s / 2 = 600 m): check --prior-utm, --prior-offset and "
+                                    "the home point"),
+            std::string::npos)
+      << far.out;
+  const Outcome zone = runVantage("plan --prior " + dir + "/utm.obj --prior-utm 32Q --out " + dir + "/out4");
+  EXPECT_EQ(zone.code, 2);
+  EXPECT_EQ(errorLine(zone.out), "--prior-utm = \"32Q\": must be a UTM zone of WGS84, 1-60 with N or S (\"32N\"), "
+                                 "or EPSG:326zz (north) / EPSG:327zz (south)");
+  const Outcome lone = runVantage("plan --prior " + dir + "/utm.obj --prior-offset 1,2,3 --out " + dir + "/out5");
+  EXPECT_EQ(lone.code, 2);
+  EXPECT_EQ(errorLine(lone.out), "--prior-offset applies with --prior-utm only");
+  EXPECT_FALSE(fs::exists(dir + "/out3") || fs::exists(dir + "/out4") || fs::exists(dir + "/out5"));
 }
 
 // Mission validation: each case has its own message and exit code 2.

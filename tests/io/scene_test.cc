@@ -79,7 +79,7 @@ TEST(Scene, UnknownSceneIsNamed) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "scene \"gz_castle\": neither a bundled scene (gz_gas_station, gz_house_1, "
-                           "gz_office_building) nor a mesh file (.ply, .obj, .stl)");
+                           "gz_office_building) nor a mesh file (.ply, .obj, .stl, .gltf, .glb)");
   }
 }
 
