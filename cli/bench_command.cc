@@ -58,6 +58,7 @@ Command addBenchCommand(CLI::App& app) {
     int decisions = 8;
     bool skip_decisions = false;
     std::string scene;
+    MeshFlags mesh;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -66,7 +67,10 @@ Command addBenchCommand(CLI::App& app) {
                "decisions at the paper's settings)");
   sub->add_option("--decisions", args->decisions, "Decisions of the mission benchmark")->capture_default_str();
   sub->add_flag("--no-decisions", args->skip_decisions, "Skip the mission benchmark (the slow part)");
-  sub->add_option("--scene", args->scene, "Scene of the rendering and mission benchmarks (default: the default scene)");
+  sub->add_option("--scene", args->scene,
+                  "Scene of the rendering and mission benchmarks: a bundled name or a mesh file (default: the "
+                  "default scene)");
+  addMeshFlags(sub, args->mesh);
   return {sub, [args] {
             nlohmann::ordered_json out;
             const MapOptions map;
@@ -122,8 +126,9 @@ Command addBenchCommand(CLI::App& app) {
             out["ci_closed_form_us_per_voxel"] = cf_ms * 1e3;
             out["ci_ceres_us_per_voxel"] = ceres_ms * 1e3;
 
-            // Simulated depth camera on a bundled scene.
-            const io::Scene s = io::loadScene(args->scene.empty() ? io::defaultSceneName() : args->scene);
+            // Simulated depth camera on the scene.
+            const io::Scene s =
+                io::loadScene(args->scene.empty() ? io::defaultSceneName() : args->scene, meshPlacement(args->mesh));
             io::DepthRenderer renderer(s.mesh);
             Pose view;
             view.position_m = Eigen::Vector3d(s.default_box.center().x(), s.default_box.min_m.y() - 5.0, 8.0);

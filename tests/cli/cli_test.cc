@@ -68,4 +68,18 @@ TEST(Cli, MissingFileIsAnInputError) {
   EXPECT_EQ(r.out, "vantage: error: /nonexistent/mission.yaml: no such file\n");
 }
 
+TEST(Cli, BenchRunsOnAMeshFile) {
+  // A glTF scene of three boxes (placed on the ground as simulate places it); a bundled scene
+  // takes no mesh flags.
+  const Outcome r = runVantage("bench --no-decisions --scene " + std::string(VANTAGE_TEST_DATA_DIR) +
+                               "/gltf/three_boxes.glb");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* key : {"\"integrate_ms_256\"", "\"gain_ms_per_frame_dense\"", "\"render_ms_256\"", "\"checksum\""})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  EXPECT_EQ(r.out.find("decision_ms_median"), std::string::npos);  // --no-decisions
+  const Outcome bundled = runVantage("bench --no-decisions --scene gz_house_1 --mesh-up y");
+  EXPECT_EQ(bundled.code, 2);
+  EXPECT_NE(bundled.out.find("scene \"gz_house_1\" is bundled"), std::string::npos) << bundled.out;
+}
+
 }  // namespace
