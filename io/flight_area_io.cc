@@ -256,6 +256,9 @@ std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string&
       fences.emplace_back(where, inscribedPolygon(at[0], radius.get<double>()));
     }
   }
+  // QGC's legacy geoFence v1: one inclusion polygon, "polygon" beside "version".
+  if (fence.is_object() && fence.contains("polygon") && !fence.at("polygon").empty())
+    fences.emplace_back(origin + ": geoFence", qgcRing(fence.at("polygon"), origin + ": geoFence.polygon"));
   if (fences.size() > 1)
     throw InputError(origin + ": the geofence has " + std::to_string(fences.size()) +
                      " inclusion zones; Vantage flies inside one: keep one polygon or circle");
@@ -278,6 +281,37 @@ std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string&
   return areas[0];
 }
 
+std::vector<LatLon> parseMissionPlannerPoly(const std::string& text, const std::string& origin) {
+  std::istringstream in(text);
+  std::string line;
+  std::vector<LatLon> out;
+  int line_no = 0, named = 0;
+  // Older Mission Planner versions wrote numbers in the PC's locale: "50,7258 7,086" is read too.
+  auto number = [](std::string t, double& v) {
+    if (t.find('.') == std::string::npos && std::count(t.begin(), t.end(), ',') == 1) t[t.find(',')] = '.';
+    return parseNumber(t, v);
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string a, b, extra;
+    if (!(words >> a) || a[0] == '#') continue;
+    if (a.rfind("Name:", 0) == 0) {  // Mission Planner's saved regions: one "Name:" line per polygon
+      if (++named > 1)
+        throw InputError(origin + ": line " + std::to_string(line_no) +
+                         ": a second polygon; the flight area is one polygon");
+      continue;
+    }
+    double lat = 0, lon = 0;
+    if (!(words >> b) || (words >> extra) || !number(a, lat) || !number(b, lon))
+      throw InputError(origin + ": line " + std::to_string(line_no) + " \"" + line +
+                       "\" is not \"latitude longitude\" in degrees");
+    out.push_back(checkedLatLon(lat, lon, origin, out.size()));
+  }
+  return out;
+}
+
 std::vector<LatLon> readPolygonFile(const std::string& path) {
   const std::string text = readFile(path);
   if (hasSuffix(path, ".kml")) return parseKmlPolygon(text, path);
@@ -295,13 +329,14 @@ std::vector<LatLon> readPolygonFile(const std::string& path) {
   }
   if (hasSuffix(path, ".geojson") || hasSuffix(path, ".json")) return parseGeoJsonPolygon(text, path);
   if (hasSuffix(path, ".plan")) return parseQgcPlanArea(text, path);
-  throw InputError(path + ": unknown polygon file type: use .kml, .kmz, .geojson, .json or .plan");
+  if (hasSuffix(path, ".poly")) return parseMissionPlannerPoly(text, path);
+  throw InputError(path + ": unknown polygon file type: use .kml, .kmz, .geojson, .json, .plan or .poly");
 }
 
 std::vector<LatLon> readPolygonSpec(const std::string& spec) {
   std::error_code ec;
   if (hasSuffix(spec, ".kml") || hasSuffix(spec, ".kmz") || hasSuffix(spec, ".geojson") || hasSuffix(spec, ".json") ||
-      hasSuffix(spec, ".plan") ||
+      hasSuffix(spec, ".plan") || hasSuffix(spec, ".poly") ||
       std::filesystem::is_regular_file(spec, ec))
     return readPolygonFile(spec);
   return parseLatLonList(spec, "flight area \"" + spec + "\"");

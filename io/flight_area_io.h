@@ -1,8 +1,8 @@
 #pragma once
 // The flight area as a lat/lon polygon: an inline list, a KML file (Polygon / LinearRing, e.g.
 // drawn in Google Earth; or a KMZ archive of one, Google Earth's default), a GeoJSON file
-// (Polygon / MultiPolygon, first ring; Feature, FeatureCollection) or a QGroundControl plan (its
-// geofence), converted to a local ENU polygon at the home point.
+// (Polygon / MultiPolygon, first ring; Feature, FeatureCollection), a QGroundControl plan (its
+// geofence) or a Mission Planner .poly, converted to a local ENU polygon at the home point.
 
 #include <string>
 #include <vector>
@@ -25,16 +25,19 @@ std::vector<LatLon> parseLatLonList(const std::string& text, const std::string& 
 std::vector<LatLon> parseKmlPolygon(const std::string& text, const std::string& origin);
 // The first ring of the first Polygon / MultiPolygon of a GeoJSON document ([lon, lat] pairs).
 std::vector<LatLon> parseGeoJsonPolygon(const std::string& text, const std::string& origin);
-// The flight area of a QGroundControl .plan: its geofence's one inclusion polygon, or its one
-// inclusion circle as the inscribed 72-gon (vertices on the geodesic circle, WGS84); without a
+// The flight area of a QGroundControl .plan: its geofence's one inclusion polygon (geoFence v2, or
+// the legacy v1 polygon), or its one inclusion circle as the inscribed 72-gon (vertices on the geodesic circle, WGS84); without a
 // geofence, the polygon of its one survey or structure scan. InputError for an exclusion zone
 // (Vantage cannot keep out of one), several candidates, or none.
 std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string& origin);
+// A Mission Planner polygon (.poly: "#saved by Mission Planner ...", then "lat lng" per line, the
+// first vertex repeated at the end; decimal commas of older versions accepted).
+std::vector<LatLon> parseMissionPlannerPoly(const std::string& text, const std::string& origin);
 // By file extension: .kml, .kmz (its doc.kml, else its first .kml), .geojson / .json, .plan
-// (QGroundControl). InputError when unreadable or malformed.
+// (QGroundControl), .poly (Mission Planner). InputError when unreadable or malformed.
 std::vector<LatLon> readPolygonFile(const std::string& path);
-// A file path (when the file exists or the name ends with .kml/.kmz/.geojson/.json/.plan), else an
-// inline list.
+// A file path (when the file exists or the name ends with .kml/.kmz/.geojson/.json/.plan/.poly),
+// else an inline list.
 std::vector<LatLon> readPolygonSpec(const std::string& spec);
 
 // Drops a closing vertex equal to the first and consecutive duplicates, converts to local ENU

@@ -20,7 +20,7 @@ namespace vantage::mission {
 // min_height_m to max_height_m above home. The polygon's own checks (self-intersection, home
 // inside) need the geodetic frame and are done by the commands (cli/replan_support.h).
 struct AreaOptions {
-  std::string polygon_file;    // KML, KMZ, GeoJSON or QGroundControl .plan file; "" = none
+  std::string polygon_file;    // KML, KMZ, GeoJSON, QGroundControl .plan or Mission Planner .poly; "" = none
   std::string polygon_latlon;  // inline "lat,lon; lat,lon; ..." ; "" = none
   double min_height_m = 0.0;   // box floor above home when the box comes from the polygon
   double max_height_m = 30.0;  // box top above home when the box comes from the polygon
@@ -37,7 +37,7 @@ struct AreaOptions {
   }
   template <class V>
   void fields(V& v) {
-    v("polygon_file", polygon_file, "flight area polygon: a KML, KMZ, GeoJSON or QGroundControl .plan (its geofence) file (\"\" = none)");
+    v("polygon_file", polygon_file, "flight area polygon: a KML, KMZ, GeoJSON, QGroundControl .plan (its geofence) or Mission Planner .poly file (\"\" = none)");
     v("polygon_latlon", polygon_latlon, "flight area polygon inline: \"lat,lon; lat,lon; ...\"");
     v("min_height_m", min_height_m, "box floor above home when the box comes from the polygon");
     v("max_height_m", max_height_m, "box top above home when the box comes from the polygon");

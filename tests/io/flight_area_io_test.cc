@@ -225,6 +225,13 @@ TEST(FlightAreaIo, QgcPlanGivesItsGeofence) {
   EXPECT_DOUBLE_EQ(ring[1].latitude_deg, 50.7258);  // QGC writes latitude first
   EXPECT_DOUBLE_EQ(ring[1].longitude_deg, 7.0866);
 
+  // QGC's legacy geoFence v1 (as in tests/data/formats/qgc/SectionTest.plan): one polygon beside
+  // the version.
+  const std::string legacy = writeTemp("legacy.plan", R"({"fileType": "Plan", "version": 1,
+      "mission": {"items": []}, "geoFence": {"version": 1, "polygon": [[50.7258, 7.0860], [50.7258, 7.0866],
+      [50.7262, 7.0866]]}})");
+  EXPECT_EQ(readPolygonFile(legacy).size(), 3u);
+
   // A plan we exported: its geofence is the plan's flight area (a 60 m square around home).
   const std::string ours = test::tempDir("area") + "/ours.plan";
   writeQgcPlan(test::squarePlan(), Firmware::Px4, ours);
@@ -272,6 +279,39 @@ TEST(FlightAreaIo, QgcPlansWithoutOneInclusionZoneAreRefused) {
             ": geoFence.polygons[0].polygon: vertex 1 (lat 95, lon 7) is out of range: latitude must be in [-90, 90], "
             "longitude in [-180, 180]");
   EXPECT_EQ(errorOfPlan(R"({"fileType": "Mission"})"), ": not a QGroundControl plan (fileType is not \"Plan\")");
+}
+
+TEST(FlightAreaIo, MissionPlannerPolyWithItsClosingVertexAndLocaleCommas) {
+  // As Mission Planner's "Save polygon" writes it (CRLF, the first vertex repeated).
+  const std::string poly = writeTemp("area.poly",
+                                     "#saved by Mission Planner 1.3.80\r\n50.7258 7.086\r\n50.7258 7.0866\r\n"
+                                     "50.7262 7.0866\r\n50.7262 7.086\r\n50.7258 7.086\r\n");
+  const std::vector<LatLon> ring = readPolygonSpec(poly);
+  ASSERT_EQ(ring.size(), 5u);
+  EXPECT_DOUBLE_EQ(ring[2].latitude_deg, 50.7262);
+  EXPECT_DOUBLE_EQ(ring[2].longitude_deg, 7.0866);
+  EXPECT_EQ(polygonToLocal(ring, frame(), poly).size(), 4u);  // closed: the repeat is dropped
+  // Older versions wrote the PC's locale: decimal commas.
+  const std::string german = writeTemp("de.poly", "#saved by Mission Planner 1.3.38\n50,7258 7,086\n50,7258 7,0866\n"
+                                                  "50,7262 7,0866\n");
+  const std::vector<LatLon> de = readPolygonFile(german);
+  ASSERT_EQ(de.size(), 3u);
+  EXPECT_DOUBLE_EQ(de[1].longitude_deg, 7.0866);
+  const std::string bad = writeTemp("bad.poly", "#saved by Mission Planner 1.3.80\n50.7258 7.086\n50.7258\n");
+  try {
+    readPolygonFile(bad);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), bad + ": line 3 \"50.7258\" is not \"latitude longitude\" in degrees");
+  }
+  const std::string two = writeTemp("two.poly", "#saved by Mission Planner 1.3.80\nName:a\n50.7 7.0\n50.7 7.1\n"
+                                                "50.8 7.1\nName:b\n50.6 7.0\n");
+  try {
+    readPolygonFile(two);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), two + ": line 6: a second polygon; the flight area is one polygon");
+  }
 }
 
 TEST(FlightAreaIo, BoxFromPolygon) {
