@@ -34,12 +34,18 @@ std::string decodeBase64(const std::string& s, std::size_t from, bool* ok) {
   for (std::size_t k = from; k < s.size(); ++k) {
     const char c = s[k];
     int v;
-    if (c >= 'A' && c <= 'Z') v = c - 'A';
-    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') v = c - '0' + 52;
-    else if (c == '+' || c == '-') v = 62;
-    else if (c == '/' || c == '_') v = 63;
-    else if (c == '=') break;
+    if (c >= 'A' && c <= 'Z')
+      v = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      v = c - '0' + 52;
+    else if (c == '+' || c == '-')
+      v = 62;
+    else if (c == '/' || c == '_')
+      v = 63;
+    else if (c == '=')
+      break;
     else {
       *ok = false;
       return out;
@@ -91,7 +97,8 @@ class GltfFile {
     RawMesh mesh;
     for (const auto& [node, parent] : rootNodes()) addNodeTree(node, parent, mesh);
     if (mesh.triangles.empty())
-      throw InputError(path_ + ": the default scene has no triangles (" + std::to_string(skipped_primitives_) +
+      throw InputError(path_ + ": the default scene has no triangles (" +
+                       std::to_string(skipped_primitives_) +
                        " primitives of points or lines skipped)");
     for (auto& v : mesh.vertices) v = Eigen::Vector3d(v.x(), -v.z(), v.y());  // y up -> z up
     return mesh;
@@ -113,9 +120,11 @@ class GltfFile {
     if (!doc_.at(key).is_array()) fail(key, "is not an array");
     return doc_.at(key);
   }
-  std::int64_t integer(const json& v, const std::string& where, std::int64_t lo, std::int64_t hi) const {
+  std::int64_t integer(const json& v, const std::string& where, std::int64_t lo,
+                       std::int64_t hi) const {
     if (!v.is_number_integer() || v.get<std::int64_t>() < lo || v.get<std::int64_t>() > hi)
-      fail(where, v.dump() + " is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      fail(where, v.dump() + " is not an integer in [" + std::to_string(lo) + ", " +
+                      std::to_string(hi) + "]");
     return v.get<std::int64_t>();
   }
   // An index into the top-level array `key`.
@@ -124,13 +133,16 @@ class GltfFile {
     if (n == 0) fail(where, v.dump() + " refers to " + key + ", which is empty or missing");
     return static_cast<std::size_t>(integer(v, where, 0, n - 1));
   }
-  std::int64_t optionalInteger(const json& obj, const char* key, const std::string& where, std::int64_t fallback,
-                               std::int64_t lo = 0, std::int64_t hi = INT64_MAX) const {
+  std::int64_t optionalInteger(const json& obj, const char* key, const std::string& where,
+                               std::int64_t fallback, std::int64_t lo = 0,
+                               std::int64_t hi = INT64_MAX) const {
     return obj.contains(key) ? integer(obj.at(key), where + "." + key, lo, hi) : fallback;
   }
-  std::vector<double> numbers(const json& obj, const char* key, const std::string& where, std::size_t n) const {
+  std::vector<double> numbers(const json& obj, const char* key, const std::string& where,
+                              std::size_t n) const {
     const json& a = obj.at(key);
-    if (!a.is_array() || a.size() != n) fail(where + "." + key, "is not an array of " + std::to_string(n) + " numbers");
+    if (!a.is_array() || a.size() != n)
+      fail(where + "." + key, "is not an array of " + std::to_string(n) + " numbers");
     std::vector<double> out;
     for (const auto& x : a) {
       if (!x.is_number() || !std::isfinite(x.get<double>()))
@@ -145,10 +157,12 @@ class GltfFile {
     data_ = readFile(path_);
     std::string text;
     if (data_.size() >= 4 && data_.compare(0, 4, "glTF") == 0) {
-      if (data_.size() < 20) throw InputError(path_ + ": truncated GLB: " + std::to_string(data_.size()) + " bytes");
+      if (data_.size() < 20)
+        throw InputError(path_ + ": truncated GLB: " + std::to_string(data_.size()) + " bytes");
       const std::uint32_t version = le32(data_, 4), length = le32(data_, 8);
       if (version != 2)
-        throw InputError(path_ + ": GLB version " + std::to_string(version) + ": only glTF 2.0 is read");
+        throw InputError(path_ + ": GLB version " + std::to_string(version) +
+                         ": only glTF 2.0 is read");
       if (length > data_.size())
         throw InputError(path_ + ": truncated GLB: the header announces " + std::to_string(length) +
                          " bytes, the file has " + std::to_string(data_.size()));
@@ -162,13 +176,15 @@ class GltfFile {
         if (first && type != 0x4E4F534Au)
           throw InputError(path_ + ": GLB: the first chunk is not JSON");
         if (first) text = data_.substr(at + 8, chunk_length);
-        if (!first && type == 0x004E4942u && !glb_bin_) glb_bin_ = std::make_pair(at + 8, chunk_length);
+        if (!first && type == 0x004E4942u && !glb_bin_)
+          glb_bin_ = std::make_pair(at + 8, chunk_length);
         first = false;
         at += 8 + ((chunk_length + 3u) & ~3u);
       }
       if (first) throw InputError(path_ + ": GLB: no JSON chunk");
     } else {
-      if (hasSuffix(path_, ".glb")) throw InputError(path_ + ": not a binary glTF file (no \"glTF\" magic)");
+      if (hasSuffix(path_, ".glb"))
+        throw InputError(path_ + ": not a binary glTF file (no \"glTF\" magic)");
       text = data_;
     }
     try {
@@ -188,9 +204,11 @@ class GltfFile {
     for (const auto& e : array("extensionsRequired")) {
       const std::string name = e.is_string() ? e.get<std::string>() : e.dump();
       if (extensionReadable(name)) continue;
-      const bool compressed = name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression";
-      fail("extensionsRequired", "the file needs " + name + ", which Vantage does not read" +
-                                     (compressed ? " (write the file uncompressed, e.g. gltf-transform copy)" : ""));
+      const bool compressed =
+          name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression";
+      fail("extensionsRequired",
+           "the file needs " + name + ", which Vantage does not read" +
+               (compressed ? " (write the file uncompressed, e.g. gltf-transform copy)" : ""));
     }
   }
 
@@ -198,7 +216,8 @@ class GltfFile {
     if (buffers_[b]) return *buffers_[b];
     const std::string where = "buffers[" + std::to_string(b) + "]";
     const json& buf = array("buffers")[b];
-    const std::int64_t length = integer(member(buf, "byteLength", where), where + ".byteLength", 1, INT64_MAX);
+    const std::int64_t length =
+        integer(member(buf, "byteLength", where), where + ".byteLength", 1, INT64_MAX);
     std::string bytes;
     if (!buf.contains("uri")) {
       if (b != 0 || !glb_bin_) fail(where, "has no uri and is not the GLB's binary chunk");
@@ -213,14 +232,15 @@ class GltfFile {
         bytes = decodeBase64(uri, comma + 8, &ok);
         if (!ok) fail(where + ".uri", "its base64 data has a character outside the alphabet");
       } else {
-        if (uri.find("://") != std::string::npos) fail(where + ".uri", "\"" + uri + "\": only local files are read");
+        if (uri.find("://") != std::string::npos)
+          fail(where + ".uri", "\"" + uri + "\": only local files are read");
         const auto file = std::filesystem::path(path_).parent_path() / percentDecode(uri);
         bytes = readFile(file.string());
       }
     }
     if (static_cast<std::int64_t>(bytes.size()) < length)
-      fail(where, "byteLength " + std::to_string(length) + " but only " + std::to_string(bytes.size()) +
-                      " bytes are there");
+      fail(where, "byteLength " + std::to_string(length) + " but only " +
+                      std::to_string(bytes.size()) + " bytes are there");
     buffers_[b] = std::move(bytes);
     return *buffers_[b];
   }
@@ -237,40 +257,75 @@ class GltfFile {
     const std::size_t b = indexInto(member(view, "buffer", w), "buffers", w + ".buffer");
     const std::string& bytes = buffer(b);
     const std::int64_t offset = optionalInteger(view, "byteOffset", w, 0);
-    const std::int64_t length = integer(member(view, "byteLength", w), w + ".byteLength", 1, INT64_MAX);
+    const std::int64_t length =
+        integer(member(view, "byteLength", w), w + ".byteLength", 1, INT64_MAX);
     if (offset + length > static_cast<std::int64_t>(bytes.size()))
-      fail(w, "bytes " + std::to_string(offset) + " to " + std::to_string(offset + length) + " lie beyond buffer " +
-                  std::to_string(b) + " (" + std::to_string(bytes.size()) + " bytes)");
+      fail(w, "bytes " + std::to_string(offset) + " to " + std::to_string(offset + length) +
+                  " lie beyond buffer " + std::to_string(b) + " (" + std::to_string(bytes.size()) +
+                  " bytes)");
     return View{bytes.data() + offset, length, optionalInteger(view, "byteStride", w, 0, 4, 252)};
   }
 
   // ------------------------------------------------------------ accessors
   static int componentSize(std::int64_t type) {
     switch (type) {
-      case 5120: case 5121: return 1;
-      case 5122: case 5123: return 2;
-      case 5125: case 5126: return 4;
-      default: return 0;
+      case 5120:
+      case 5121:
+        return 1;
+      case 5122:
+      case 5123:
+        return 2;
+      case 5125:
+      case 5126:
+        return 4;
+      default:
+        return 0;
     }
   }
   static double component(const char* p, std::int64_t type, bool normalized) {
     switch (type) {
-      case 5120: { std::int8_t v; std::memcpy(&v, p, 1); return normalized ? std::max(v / 127.0, -1.0) : v; }
-      case 5121: { std::uint8_t v; std::memcpy(&v, p, 1); return normalized ? v / 255.0 : v; }
-      case 5122: { std::int16_t v; std::memcpy(&v, p, 2); return normalized ? std::max(v / 32767.0, -1.0) : v; }
-      case 5123: { std::uint16_t v; std::memcpy(&v, p, 2); return normalized ? v / 65535.0 : v; }
-      case 5125: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-      default: { float v; std::memcpy(&v, p, 4); return v; }
+      case 5120: {
+        std::int8_t v;
+        std::memcpy(&v, p, 1);
+        return normalized ? std::max(v / 127.0, -1.0) : v;
+      }
+      case 5121: {
+        std::uint8_t v;
+        std::memcpy(&v, p, 1);
+        return normalized ? v / 255.0 : v;
+      }
+      case 5122: {
+        std::int16_t v;
+        std::memcpy(&v, p, 2);
+        return normalized ? std::max(v / 32767.0, -1.0) : v;
+      }
+      case 5123: {
+        std::uint16_t v;
+        std::memcpy(&v, p, 2);
+        return normalized ? v / 65535.0 : v;
+      }
+      case 5125: {
+        std::uint32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      default: {
+        float v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
     }
   }
   // Reads `count` elements of `components` values each, packed or with a stride, from a view.
-  void readElements(const View& view, std::int64_t offset, std::int64_t count, int components, std::int64_t type,
-                    bool normalized, std::int64_t stride, const std::string& where, double* out) const {
+  void readElements(const View& view, std::int64_t offset, std::int64_t count, int components,
+                    std::int64_t type, bool normalized, std::int64_t stride,
+                    const std::string& where, double* out) const {
     const std::int64_t size = components * componentSize(type);
     if (stride == 0) stride = size;
     if (count > 0 && offset + stride * (count - 1) + size > view.length)
-      fail(where, std::to_string(count) + " elements of " + std::to_string(size) + " bytes from byte " +
-                      std::to_string(offset) + " do not fit in their bufferView (" + std::to_string(view.length) +
+      fail(where, std::to_string(count) + " elements of " + std::to_string(size) +
+                      " bytes from byte " + std::to_string(offset) +
+                      " do not fit in their bufferView (" + std::to_string(view.length) +
                       " bytes)");
     for (std::int64_t k = 0; k < count; ++k)
       for (int c = 0; c < components; ++c)
@@ -279,15 +334,19 @@ class GltfFile {
   }
 
   // accessors[a] as count x components values; `want` is the required type name.
-  std::vector<double> accessor(const json& index, const std::string& where, const char* want, bool integer_only) {
+  std::vector<double> accessor(const json& index, const std::string& where, const char* want,
+                               bool integer_only) {
     const std::size_t a = indexInto(index, "accessors", where);
     const std::string w = "accessors[" + std::to_string(a) + "]";
     const json& acc = array("accessors")[a];
     const json& type_name = member(acc, "type", w);
-    if (type_name != want) fail(w + ".type", type_name.dump() + ", expected \"" + want + "\" for " + where);
+    if (type_name != want)
+      fail(w + ".type", type_name.dump() + ", expected \"" + want + "\" for " + where);
     const int components = std::string(want) == "VEC3" ? 3 : 1;
-    const std::int64_t type = integer(member(acc, "componentType", w), w + ".componentType", 5120, 5126);
-    if (componentSize(type) == 0 || (integer_only && (type == 5126 || type == 5120 || type == 5122)))
+    const std::int64_t type =
+        integer(member(acc, "componentType", w), w + ".componentType", 5120, 5126);
+    if (componentSize(type) == 0 ||
+        (integer_only && (type == 5126 || type == 5120 || type == 5122)))
       fail(w + ".componentType", std::to_string(type) + " is not a valid type for " + where);
     const auto cached = cache_.find(a);
     if (cached != cache_.end()) return cached->second;
@@ -296,8 +355,8 @@ class GltfFile {
     std::vector<double> values(static_cast<std::size_t>(count * components), 0.0);
     if (acc.contains("bufferView")) {
       const View view = bufferView(acc.at("bufferView"), w + ".bufferView");
-      readElements(view, optionalInteger(acc, "byteOffset", w, 0), count, components, type, normalized,
-                   view.stride, w, values.data());
+      readElements(view, optionalInteger(acc, "byteOffset", w, 0), count, components, type,
+                   normalized, view.stride, w, values.data());
     }
     if (acc.contains("sparse")) {
       const std::string ws = w + ".sparse";
@@ -308,19 +367,25 @@ class GltfFile {
       const std::int64_t ind_type = integer(member(ind, "componentType", ws + ".indices"),
                                             ws + ".indices.componentType", 5121, 5125);
       if (ind_type != 5121 && ind_type != 5123 && ind_type != 5125)
-        fail(ws + ".indices.componentType", std::to_string(ind_type) + " is not an unsigned integer type");
-      std::vector<double> targets(static_cast<std::size_t>(n)), subst(static_cast<std::size_t>(n * components));
-      readElements(bufferView(member(ind, "bufferView", ws + ".indices"), ws + ".indices.bufferView"),
-                   optionalInteger(ind, "byteOffset", ws + ".indices", 0), n, 1, ind_type, false, 0, ws + ".indices",
-                   targets.data());
+        fail(ws + ".indices.componentType",
+             std::to_string(ind_type) + " is not an unsigned integer type");
+      std::vector<double> targets(static_cast<std::size_t>(n)),
+          subst(static_cast<std::size_t>(n * components));
+      readElements(
+          bufferView(member(ind, "bufferView", ws + ".indices"), ws + ".indices.bufferView"),
+          optionalInteger(ind, "byteOffset", ws + ".indices", 0), n, 1, ind_type, false, 0,
+          ws + ".indices", targets.data());
       readElements(bufferView(member(val, "bufferView", ws + ".values"), ws + ".values.bufferView"),
-                   optionalInteger(val, "byteOffset", ws + ".values", 0), n, components, type, normalized, 0,
-                   ws + ".values", subst.data());
+                   optionalInteger(val, "byteOffset", ws + ".values", 0), n, components, type,
+                   normalized, 0, ws + ".values", subst.data());
       for (std::int64_t k = 0; k < n; ++k) {
         const auto t = static_cast<std::int64_t>(targets[static_cast<std::size_t>(k)]);
-        if (t >= count) fail(ws + ".indices", "index " + std::to_string(t) + " beyond count " + std::to_string(count));
+        if (t >= count)
+          fail(ws + ".indices",
+               "index " + std::to_string(t) + " beyond count " + std::to_string(count));
         for (int c = 0; c < components; ++c)
-          values[static_cast<std::size_t>(t * components + c)] = subst[static_cast<std::size_t>(k * components + c)];
+          values[static_cast<std::size_t>(t * components + c)] =
+              subst[static_cast<std::size_t>(k * components + c)];
       }
     }
     for (double v : values)
@@ -361,10 +426,12 @@ class GltfFile {
     std::vector<std::pair<std::size_t, Eigen::Matrix4d>> roots;
     const json& scenes = array("scenes");
     if (!scenes.empty()) {
-      const std::size_t s = doc_.contains("scene") ? indexInto(doc_.at("scene"), "scenes", "scene") : 0;
+      const std::size_t s =
+          doc_.contains("scene") ? indexInto(doc_.at("scene"), "scenes", "scene") : 0;
       const json& scene = scenes[s];
       if (scene.contains("nodes")) {
-        if (!scene.at("nodes").is_array()) fail("scenes[" + std::to_string(s) + "].nodes", "is not an array");
+        if (!scene.at("nodes").is_array())
+          fail("scenes[" + std::to_string(s) + "].nodes", "is not an array");
         for (const auto& n : scene.at("nodes"))
           roots.emplace_back(indexInto(n, "nodes", "scenes[" + std::to_string(s) + "].nodes"),
                              Eigen::Matrix4d::Identity());
@@ -389,11 +456,13 @@ class GltfFile {
       const auto [k, up] = stack.back();
       stack.pop_back();
       const std::string where = "nodes[" + std::to_string(k) + "]";
-      if (reached_[k]) fail(where, "is reached twice in the scene (glTF nodes form disjoint trees)");
+      if (reached_[k])
+        fail(where, "is reached twice in the scene (glTF nodes form disjoint trees)");
       reached_[k] = true;
       const json& node = array("nodes")[k];
       const Eigen::Matrix4d world = up * localTransform(node, where);
-      if (node.contains("mesh")) addMesh(indexInto(node.at("mesh"), "meshes", where + ".mesh"), world, mesh);
+      if (node.contains("mesh"))
+        addMesh(indexInto(node.at("mesh"), "meshes", where + ".mesh"), world, mesh);
       if (node.contains("children")) {
         if (!node.at("children").is_array()) fail(where + ".children", "is not an array");
         for (const auto& c : node.at("children"))
@@ -415,16 +484,16 @@ class GltfFile {
         continue;
       }
       const std::vector<double> pos =
-          accessor(member(member(prim, "attributes", w), "POSITION", w + ".attributes"), w + ".attributes.POSITION",
-                   "VEC3", false);
+          accessor(member(member(prim, "attributes", w), "POSITION", w + ".attributes"),
+                   w + ".attributes.POSITION", "VEC3", false);
       const std::int64_t n_pos = static_cast<std::int64_t>(pos.size() / 3);
       std::vector<std::int64_t> idx;
       if (prim.contains("indices")) {
         for (double v : accessor(prim.at("indices"), w + ".indices", "SCALAR", true)) {
           const auto i = static_cast<std::int64_t>(v);
           if (i >= n_pos)
-            fail(w + ".indices", "index " + std::to_string(i) + ", but POSITION has " + std::to_string(n_pos) +
-                                     " vertices");
+            fail(w + ".indices", "index " + std::to_string(i) + ", but POSITION has " +
+                                     std::to_string(n_pos) + " vertices");
           idx.push_back(i);
         }
       } else {
@@ -436,7 +505,8 @@ class GltfFile {
       const auto base = static_cast<std::int64_t>(mesh.vertices.size());
       if (base + n_pos > INT32_MAX) fail(w, "the meshes exceed 2^31 vertices");
       for (std::int64_t i = 0; i < n_pos; ++i) {
-        const Eigen::Vector4d v = world * Eigen::Vector4d(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0);
+        const Eigen::Vector4d v =
+            world * Eigen::Vector4d(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], 1.0);
         mesh.vertices.push_back(v.head<3>());
       }
       auto add = [&](std::int64_t a, std::int64_t b, std::int64_t c) {

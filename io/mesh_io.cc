@@ -478,7 +478,8 @@ TriangleMesh readMesh(const std::string& path, const MeshPlacement& placement, E
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
-    shift = Eigen::Vector3d(-0.5 * (lo.x() + hi.x()), -0.5 * (lo.y() + hi.y()), -lo.z());
+    // 0 - x, not -x: no -0 in scene.json
+    shift = Eigen::Vector3d(0.0 - 0.5 * (lo.x() + hi.x()), 0.0 - 0.5 * (lo.y() + hi.y()), 0.0 - lo.z());
   }
   TriangleMesh mesh;
   mesh.vertices_m.reserve(raw.vertices.size());

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
@@ -23,7 +23,8 @@ const std::string kGltf = std::string(VANTAGE_TEST_DATA_DIR) + "/gltf";
 // True when p lies within tol of a triangle of m (on its plane, inside its edges).
 bool onSurface(const Eigen::Vector3d& p, const TriangleMesh& m, double tol) {
   for (const auto& t : m.triangles) {
-    const Eigen::Vector3d a = m.vertices_m[t[0]].cast<double>(), b = m.vertices_m[t[1]].cast<double>(),
+    const Eigen::Vector3d a = m.vertices_m[t[0]].cast<double>(),
+                          b = m.vertices_m[t[1]].cast<double>(),
                           c = m.vertices_m[t[2]].cast<double>();
     const Eigen::Vector3d n = (b - a).cross(c - a);
     if (n.norm() < 1e-12) continue;
@@ -31,7 +32,8 @@ bool onSurface(const Eigen::Vector3d& p, const TriangleMesh& m, double tol) {
     // Inside: p is on the inner side of every edge (within tol).
     bool inside = true;
     for (int k = 0; k < 3 && inside; ++k) {
-      const Eigen::Vector3d u = m.vertices_m[t[k]].cast<double>(), v = m.vertices_m[t[(k + 1) % 3]].cast<double>();
+      const Eigen::Vector3d u = m.vertices_m[t[k]].cast<double>(),
+                            v = m.vertices_m[t[(k + 1) % 3]].cast<double>();
       inside = (v - u).cross(p - u).dot(n.normalized()) >= -tol * (v - u).norm();
     }
     if (inside) return true;
@@ -41,7 +43,10 @@ bool onSurface(const Eigen::Vector3d& p, const TriangleMesh& m, double tol) {
 double area(const TriangleMesh& m) {
   double sum = 0;
   for (const auto& t : m.triangles)
-    sum += 0.5 * (m.vertices_m[t[1]] - m.vertices_m[t[0]]).cross(m.vertices_m[t[2]] - m.vertices_m[t[0]]).cast<double>().norm();
+    sum += 0.5 * (m.vertices_m[t[1]] - m.vertices_m[t[0]])
+                     .cross(m.vertices_m[t[2]] - m.vertices_m[t[0]])
+                     .cast<double>()
+                     .norm();
   return sum;
 }
 // The same surface: equal areas, and every triangle's centroid of each mesh on the other (a
@@ -54,8 +59,10 @@ void expectSameSurface(const TriangleMesh& a, const TriangleMesh& b, double tol)
     for (std::size_t t = 0; t < from.triangles.size(); ++t) {
       const auto& f = from.triangles[t];
       const Eigen::Vector3d centroid =
-          (from.vertices_m[f[0]] + from.vertices_m[f[1]] + from.vertices_m[f[2]]).cast<double>() / 3.0;
-      EXPECT_TRUE(onSurface(centroid, to, tol)) << "triangle " << t << " centroid " << centroid.transpose();
+          (from.vertices_m[f[0]] + from.vertices_m[f[1]] + from.vertices_m[f[2]]).cast<double>() /
+          3.0;
+      EXPECT_TRUE(onSurface(centroid, to, tol))
+          << "triangle " << t << " centroid " << centroid.transpose();
     }
   }
 }
@@ -77,7 +84,8 @@ TEST_F(GltfReader, ObjToGltfGivesTheObjsTrianglesInEveryPackaging) {
   ASSERT_EQ(obj.triangles.size(), 36u);
   // Binary .glb, .gltf with a base64 data URI, .gltf with a separate .bin: y up in the file,
   // z up once read, the OBJ's surface (obj2gltf splits each quad along the other diagonal).
-  for (const char* name : {"three_boxes.glb", "three_boxes_embedded.gltf", "separate/three_boxes.gltf"}) {
+  for (const char* name :
+       {"three_boxes.glb", "three_boxes_embedded.gltf", "separate/three_boxes.gltf"}) {
     SCOPED_TRACE(name);
     const TriangleMesh m = readMesh(kGltf + "/" + name);
     EXPECT_EQ(m.triangles.size(), 36u);
@@ -136,13 +144,15 @@ TEST_F(GltfReader, MeshPlacementAppliesAfterTheTurnToZUp) {
 
 TEST_F(GltfReader, CompressedAndMalformedFilesAreNamed) {
   const std::string draco = kGltf + "/three_boxes_draco.glb";
-  EXPECT_EQ(errorOf(draco), draco +
-                                ": extensionsRequired: the file needs KHR_draco_mesh_compression, which Vantage "
-                                "does not read (write the file uncompressed, e.g. gltf-transform copy)");
+  EXPECT_EQ(errorOf(draco),
+            draco +
+                ": extensionsRequired: the file needs KHR_draco_mesh_compression, which Vantage "
+                "does not read (write the file uncompressed, e.g. gltf-transform copy)");
 
   const std::string glb = readFile(kGltf + "/three_boxes.glb");
   const std::string cut = write("cut.glb", glb.substr(0, glb.size() - 100));
-  EXPECT_EQ(errorOf(cut), cut + ": truncated GLB: the header announces 1512 bytes, the file has 1412");
+  EXPECT_EQ(errorOf(cut),
+            cut + ": truncated GLB: the header announces 1512 bytes, the file has 1412");
   const std::string foreign = write("foreign.glb", "solid cube\n");
   EXPECT_EQ(errorOf(foreign), foreign + ": not a binary glTF file (no \"glTF\" magic)");
 
@@ -157,14 +167,20 @@ TEST_F(GltfReader, CompressedAndMalformedFilesAreNamed) {
   const std::string v1 = edited("v1.gltf", "\"version\": \"2.0\"", "\"version\": \"1.0\"");
   EXPECT_EQ(errorOf(v1), v1 + ": asset.version: \"1.0\": only glTF 2.0 is read");
   const std::string count = edited("count.gltf", "\"count\": 24", "\"count\": 240");
-  EXPECT_EQ(errorOf(count), count + ": accessors[0]: 240 elements of 12 bytes from byte 0 do not fit in their "
-                                    "bufferView (288 bytes)");
+  EXPECT_EQ(errorOf(count),
+            count +
+                ": accessors[0]: 240 elements of 12 bytes from byte 0 do not fit in their "
+                "bufferView (288 bytes)");
   const std::string index = edited("index.gltf", "\"POSITION\": 0", "\"POSITION\": 7");
-  EXPECT_EQ(errorOf(index), index + ": meshes[0].primitives[0].attributes.POSITION: 7 is not an integer in [0, 1]");
+  EXPECT_EQ(errorOf(index),
+            index + ": meshes[0].primitives[0].attributes.POSITION: 7 is not an integer in [0, 1]");
   const std::string json = write("broken.gltf", text.substr(0, text.size() / 2));
-  EXPECT_NE(errorOf(json).find(json + ": the glTF JSON does not parse: "), std::string::npos) << errorOf(json);
+  EXPECT_NE(errorOf(json).find(json + ": the glTF JSON does not parse: "), std::string::npos)
+      << errorOf(json);
   const std::string lines = edited("lines.gltf", "\"mode\": 4", "\"mode\": 1");
-  EXPECT_EQ(errorOf(lines), lines + ": the default scene has no triangles (1 primitives of points or lines skipped)");
+  EXPECT_EQ(
+      errorOf(lines),
+      lines + ": the default scene has no triangles (1 primitives of points or lines skipped)");
 }
 
 TEST_F(GltfReader, IndicesBeyondThePositionsAreNamed) {
@@ -173,7 +189,8 @@ TEST_F(GltfReader, IndicesBeyondThePositionsAreNamed) {
   std::string s = readFile(kGltf + "/three_boxes_embedded.gltf");
   s.replace(s.find("\"count\": 24"), 11, "\"count\": 20");
   const std::string p = write("short.gltf", s);
-  EXPECT_NE(errorOf(p).find(p + ": meshes[0].primitives[0].indices: index 2"), std::string::npos) << errorOf(p);
+  EXPECT_NE(errorOf(p).find(p + ": meshes[0].primitives[0].indices: index 2"), std::string::npos)
+      << errorOf(p);
   EXPECT_NE(errorOf(p).find(", but POSITION has 20 vertices"), std::string::npos) << errorOf(p);
 }
 
