@@ -99,6 +99,26 @@ TEST(HullCommand, AFarMeshFileIsPlacedOnTheGround) {
   }
 }
 
+TEST(HullCommand, AGltfSceneIsReadZUpAndPlaced) {
+  // three_boxes.glb: obj2gltf's y-up copy of a 10 x 12 x 9 m z-up OBJ with its corner at the origin.
+  const std::string dir = testing::TempDir() + "/hull_gltf";
+  const Outcome r =
+      runVantage("hull --scene " + std::string(VANTAGE_TEST_DATA_DIR) + "/gltf/three_boxes.glb --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("moved by (-5.00, -6.00, +0.00) m"), std::string::npos) << r.out;
+  const std::vector<std::string> csv = lines(dir + "/candidates.csv");
+  ASSERT_EQ(csv.size(), 101u) << r.out;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    std::stringstream row(csv[i]);
+    std::vector<double> v;
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    // Around the building and at most hull offset + 2 m above its 9 m top (turned the wrong way
+    // the building would be 12 m tall).
+    EXPECT_LE(std::hypot(v[0], v[1]), 20.0) << csv[i];
+    EXPECT_LE(v[2], 9.0 + 2.0 + 5.0 + 1.0) << csv[i];
+  }
+}
+
 TEST(HullCommand, BadInvocationsExitWithTheRightCode) {
   const std::string dir = testing::TempDir() + "/hull_bad";
   Outcome r = runVantage("hull --out " + dir);
