@@ -117,7 +117,7 @@ io::Scene loadPrior(const std::string& path, const io::MeshPlacement& mesh) {
   return io::loadScene(path, mesh);  // a mesh file or a bundled scene name
 }
 
-// ConfigError unless the georeferenced prior lies within the mission's reach of home (half the
+// InputError unless the georeferenced prior lies within the mission's reach of home (half the
 // distance flown in the time limit): a wrong zone, offset or home puts it kilometres away.
 void checkPriorReach(const io::Scene& prior, const mission::Config& c, const std::string& path) {
   const Eigen::Vector2d home = c.mission.start_m.head<2>();
@@ -207,6 +207,7 @@ Command addPlanCommand(CLI::App& app) {
   command.run = [flags]() {
     const io::Firmware firmware = io::parseFirmware(flags->firmware, "--firmware");
     std::optional<io::Scene> scene;
+    std::string prior_frame;  // " (from UTM 32N)" for a georeferenced prior
     PriorBox prior;
     if (flags->prior.empty() && !(flags->prior_utm.empty() && flags->prior_offset.empty()))
       throw ConfigError("--prior-utm", "--prior-utm and --prior-offset need a mesh --prior");
@@ -223,6 +224,7 @@ Command addPlanCommand(CLI::App& app) {
             throw ConfigError("--prior-utm", "--prior-utm applies to a mesh prior; " + flags->prior +
                                                  " is a map, already in the mission's frame");
           const io::UtmZone zone = io::parseUtmZone(flags->prior_utm, "--prior-utm");
+          prior_frame = " (from UTM " + zone.name() + ")";
           Eigen::Vector3d offset = Eigen::Vector3d::Zero();
           if (!flags->prior_offset.empty()) {
             const std::vector<double> o = parseNumbers(flags->prior_offset, "--prior-offset", 3);
@@ -258,9 +260,7 @@ Command addPlanCommand(CLI::App& app) {
       const mission::MissionResult r = explorer.run();
       plan = r.plan;
       if (setup.polygon_m.size() >= 3) plan.geofence_m = setup.polygon_m;
-      what = std::string("exploration simulated on the prior ") + flags->prior +
-             (flags->prior_utm.empty() ? "" : " (from UTM " + io::parseUtmZone(flags->prior_utm, "--prior-utm").name() + ")") +
-             ": " +
+      what = std::string("exploration simulated on the prior ") + flags->prior + prior_frame + ": " +
              mission::statusName(r.status) + " (" + r.reason + ")";
     }
     writePlanOutputs(plan, config, flags->out, firmware);

@@ -60,7 +60,7 @@ UtmZone parseUtmZone(const std::string& text, const std::string& field) {
     used = 0;
   }
   if (t.rfind("EPSG:", 0) == 0 && used + 5 == t.size() && value >= 32601 && value <= 32760 &&
-      value % 100 >= 1 && value % 100 <= 60 && value / 100 != 325) {
+      value % 100 >= 1 && value % 100 <= 60) {
     z.zone = value % 100;
     z.north = value / 100 == 326;
     return z;

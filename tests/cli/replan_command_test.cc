@@ -214,6 +214,7 @@ TEST(PlanCommand, AUtmPriorIsPlacedAroundTheHomePoint) {
   const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir + "/utm.obj --prior-utm 32N --out " +
                                dir + "/out");
   ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("/utm.obj (from UTM 32N): "), std::string::npos) << r.out;
   // The vehicle starts at the home point, the world frame's origin (the mission sets no start),
   // and the box is the corners' ENU bounds + 2 m (z from the ground).
   const vantage::io::GeodeticFrame frame(50.7260, 7.0863, 60.0);
