@@ -87,6 +87,10 @@ bool extensionReadable(const std::string& name) {
   return name == "KHR_mesh_quantization";
 }
 
+// Byte offsets and lengths are held to 2^53 (the integers JSON numbers hold exactly), so that
+// their sums and products below cannot overflow.
+constexpr std::int64_t kMaxBytes = std::int64_t{1} << 53;
+
 class GltfFile {
  public:
   explicit GltfFile(std::string path) : path_(std::move(path)) {}
@@ -135,7 +139,7 @@ class GltfFile {
   }
   std::int64_t optionalInteger(const json& obj, const char* key, const std::string& where,
                                std::int64_t fallback, std::int64_t lo = 0,
-                               std::int64_t hi = INT64_MAX) const {
+                               std::int64_t hi = kMaxBytes) const {
     return obj.contains(key) ? integer(obj.at(key), where + "." + key, lo, hi) : fallback;
   }
   std::vector<double> numbers(const json& obj, const char* key, const std::string& where,
@@ -217,7 +221,7 @@ class GltfFile {
     const std::string where = "buffers[" + std::to_string(b) + "]";
     const json& buf = array("buffers")[b];
     const std::int64_t length =
-        integer(member(buf, "byteLength", where), where + ".byteLength", 1, INT64_MAX);
+        integer(member(buf, "byteLength", where), where + ".byteLength", 1, kMaxBytes);
     std::string bytes;
     if (!buf.contains("uri")) {
       if (b != 0 || !glb_bin_) fail(where, "has no uri and is not the GLB's binary chunk");
@@ -258,7 +262,7 @@ class GltfFile {
     const std::string& bytes = buffer(b);
     const std::int64_t offset = optionalInteger(view, "byteOffset", w, 0);
     const std::int64_t length =
-        integer(member(view, "byteLength", w), w + ".byteLength", 1, INT64_MAX);
+        integer(member(view, "byteLength", w), w + ".byteLength", 1, kMaxBytes);
     if (offset + length > static_cast<std::int64_t>(bytes.size()))
       fail(w, "bytes " + std::to_string(offset) + " to " + std::to_string(offset + length) +
                   " lie beyond buffer " + std::to_string(b) + " (" + std::to_string(bytes.size()) +
