@@ -62,6 +62,11 @@ io::MeshPlacement meshPlacement(const MeshFlags& f) {
   return p;
 }
 
+namespace {
+// v rounded to 0.01, never -0 (a move of -1e-6 m prints +0.00).
+double cents(double v) { return std::round(v * 100.0) / 100.0 + 0.0; }
+}  // namespace
+
 std::string placementNote(const io::Scene& s) {
   if (s.bundled) return "";
   const io::MeshPlacement& p = s.placement;
@@ -75,7 +80,7 @@ std::string placementNote(const io::Scene& s) {
     std::snprintf(line, sizeof line,
                   "moved by (%+.2f, %+.2f, %+.2f) m so that its lowest point is on the ground (z = 0) and "
                   "its x-y centre at the origin",
-                  s.moved_by_m.x(), s.moved_by_m.y(), s.moved_by_m.z());
+                  cents(s.moved_by_m.x()), cents(s.moved_by_m.y()), cents(s.moved_by_m.z()));
     what.push_back(line);
   }
   std::string text = "scene " + s.name + ":";
