@@ -54,15 +54,22 @@ std::size_t findTag(const std::string& text, const std::string& name, std::size_
   return std::string::npos;
 }
 
-std::vector<LatLon> ringFromJson(const nlohmann::json& ring, const std::string& origin) {
-  if (!ring.is_array()) throw InputError(origin + ": polygon ring is not an array of positions");
+// A ring of number pairs: GeoJSON's [longitude, latitude] positions, or with `lat_first`
+// QGroundControl's [latitude, longitude]. InputError naming `origin` (`lat_first`: the member,
+// which the index follows).
+std::vector<LatLon> ringFromJson(const nlohmann::json& ring, const std::string& origin, bool lat_first = false) {
+  if (!ring.is_array())
+    throw InputError(origin + (lat_first ? " is not an array of [latitude, longitude]"
+                                         : ": polygon ring is not an array of positions"));
   std::vector<LatLon> out;
   for (std::size_t i = 0; i < ring.size(); ++i) {
     const nlohmann::json& p = ring[i];
     if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
-      throw InputError(origin + ": position " + std::to_string(i) +
-                       " of the polygon ring is not [longitude, latitude]");
-    out.push_back(checkedLatLon(p[1].get<double>(), p[0].get<double>(), origin, i));
+      throw InputError(lat_first ? origin + "[" + std::to_string(i) + "] is not [latitude, longitude]"
+                                 : origin + ": position " + std::to_string(i) +
+                                       " of the polygon ring is not [longitude, latitude]");
+    const double a = p[0].get<double>(), b = p[1].get<double>();
+    out.push_back(lat_first ? checkedLatLon(a, b, origin, i) : checkedLatLon(b, a, origin, i));
   }
   return out;
 }
@@ -106,19 +113,6 @@ bool findGeoJsonRing(const nlohmann::json& j, const std::string& origin, std::ve
     return true;
   }
   return false;
-}
-
-// A QGroundControl polygon: [[lat, lon], ...] (lat first, unlike GeoJSON).
-std::vector<LatLon> qgcRing(const nlohmann::json& ring, const std::string& where) {
-  if (!ring.is_array()) throw InputError(where + " is not an array of [latitude, longitude]");
-  std::vector<LatLon> out;
-  for (std::size_t i = 0; i < ring.size(); ++i) {
-    const nlohmann::json& p = ring[i];
-    if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
-      throw InputError(where + "[" + std::to_string(i) + "] is not [latitude, longitude]");
-    out.push_back(checkedLatLon(p[0].get<double>(), p[1].get<double>(), where, i));
-  }
-  return out;
 }
 
 // The polygon inscribed in a geodesic circle: 72 vertices on it, so the polygon lies inside.
@@ -244,7 +238,7 @@ std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string&
         throw InputError(where + " is an exclusion zone, which Vantage cannot keep out of: draw the flight area "
                                  "as one inclusion polygon without exclusion zones");
       if (std::string(kind) == "polygons") {
-        fences.emplace_back(where, qgcRing(f.value("polygon", json()), where + ".polygon"));
+        fences.emplace_back(where, ringFromJson(f.value("polygon", json()), where + ".polygon", true));
         continue;
       }
       const json c = f.value("circle", json());
@@ -252,13 +246,13 @@ std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string&
       const json radius = c.is_object() ? c.value("radius", json()) : json();
       if (!radius.is_number() || !(radius.get<double>() > 0) || !std::isfinite(radius.get<double>()))
         throw InputError(where + ".circle.radius must be a number > 0 (metres)");
-      const std::vector<LatLon> at = qgcRing(json::array({centre}), where + ".circle.center");
+      const std::vector<LatLon> at = ringFromJson(json::array({centre}), where + ".circle.center", true);
       fences.emplace_back(where, inscribedPolygon(at[0], radius.get<double>()));
     }
   }
   // QGC's legacy geoFence v1: one inclusion polygon, "polygon" beside "version".
   if (fence.is_object() && fence.contains("polygon") && !fence.at("polygon").empty())
-    fences.emplace_back(origin + ": geoFence", qgcRing(fence.at("polygon"), origin + ": geoFence.polygon"));
+    fences.emplace_back(origin + ": geoFence", ringFromJson(fence.at("polygon"), origin + ": geoFence.polygon", true));
   if (fences.size() > 1)
     throw InputError(origin + ": the geofence has " + std::to_string(fences.size()) +
                      " inclusion zones; Vantage flies inside one: keep one polygon or circle");
@@ -270,8 +264,8 @@ std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string&
   for (std::size_t k = 0; k < items.size(); ++k)
     if (items[k].is_object() && items[k].value("type", std::string()) == "ComplexItem" &&
         items[k].contains("polygon"))
-      areas.push_back(qgcRing(items[k].at("polygon"),
-                              origin + ": mission.items[" + std::to_string(k) + "].polygon"));
+      areas.push_back(ringFromJson(items[k].at("polygon"),
+                                   origin + ": mission.items[" + std::to_string(k) + "].polygon", true));
   if (areas.size() > 1)
     throw InputError(origin + ": no geofence, and " + std::to_string(areas.size()) +
                      " survey or structure-scan polygons: draw the flight area as a geofence polygon");

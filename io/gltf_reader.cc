@@ -286,38 +286,28 @@ class GltfFile {
         return 0;
     }
   }
+  template <class T>
+  static double load(const char* p) {
+    T v;
+    std::memcpy(&v, p, sizeof v);
+    return static_cast<double>(v);
+  }
+  // One value; a normalised integer maps to [0, 1] (unsigned) or [-1, 1] (signed, as the
+  // specification rounds: max(c / (2^(n-1) - 1), -1)).
   static double component(const char* p, std::int64_t type, bool normalized) {
     switch (type) {
-      case 5120: {
-        std::int8_t v;
-        std::memcpy(&v, p, 1);
-        return normalized ? std::max(v / 127.0, -1.0) : v;
-      }
-      case 5121: {
-        std::uint8_t v;
-        std::memcpy(&v, p, 1);
-        return normalized ? v / 255.0 : v;
-      }
-      case 5122: {
-        std::int16_t v;
-        std::memcpy(&v, p, 2);
-        return normalized ? std::max(v / 32767.0, -1.0) : v;
-      }
-      case 5123: {
-        std::uint16_t v;
-        std::memcpy(&v, p, 2);
-        return normalized ? v / 65535.0 : v;
-      }
-      case 5125: {
-        std::uint32_t v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      default: {
-        float v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
+      case 5120:
+        return normalized ? std::max(load<std::int8_t>(p) / 127.0, -1.0) : load<std::int8_t>(p);
+      case 5121:
+        return load<std::uint8_t>(p) / (normalized ? 255.0 : 1.0);
+      case 5122:
+        return normalized ? std::max(load<std::int16_t>(p) / 32767.0, -1.0) : load<std::int16_t>(p);
+      case 5123:
+        return load<std::uint16_t>(p) / (normalized ? 65535.0 : 1.0);
+      case 5125:
+        return load<std::uint32_t>(p);
+      default:
+        return load<float>(p);
     }
   }
   // Reads `count` elements of `components` values each, packed or with a stride, from a view.

@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
-#include "temp_dir_test.h"
+#include "mesh_read_test.h"
 
 namespace vantage::io {
 namespace {
@@ -67,17 +67,7 @@ void expectSameSurface(const TriangleMesh& a, const TriangleMesh& b, double tol)
   }
 }
 
-class GltfReader : public test_support::TempDirTest {
- protected:
-  std::string errorOf(const std::string& path) {
-    try {
-      readMesh(path);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "no error";
-  }
-};
+using GltfReader = test_support::MeshReadTest;
 
 TEST_F(GltfReader, ObjToGltfGivesTheObjsTrianglesInEveryPackaging) {
   const TriangleMesh obj = readMesh(kGltf + "/three_boxes.obj");

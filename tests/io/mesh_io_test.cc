@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "temp_dir_test.h"
+#include "mesh_read_test.h"
 
 namespace vantage::io {
 namespace {
@@ -22,17 +22,7 @@ namespace fs = std::filesystem;
 
 const std::string kData = VANTAGE_TEST_DATA_DIR;
 
-class MeshIoTest : public test_support::TempDirTest {
- protected:
-  std::string errorOf(const std::string& path) {
-    try {
-      readMesh(path);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "no error";
-  }
-};
+using MeshIoTest = test_support::MeshReadTest;
 
 double area(const TriangleMesh& m) {
   double a = 0;
