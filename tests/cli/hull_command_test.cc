@@ -25,6 +25,14 @@ std::vector<std::string> lines(const std::string& path) {
   return out;
 }
 
+// The numbers of a CSV row.
+std::vector<double> numbers(const std::string& row_text) {
+  std::stringstream row(row_text);
+  std::vector<double> v;
+  for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+  return v;
+}
+
 TEST(HullCommand, SceneWritesHullCandidatesAndPoints) {
   const std::string dir = testing::TempDir() + "/hull_scene";
   const Outcome r = runVantage("hull --scene gz_house_1 --seed 3 --out " + dir);
@@ -33,9 +41,7 @@ TEST(HullCommand, SceneWritesHullCandidatesAndPoints) {
   ASSERT_EQ(csv.size(), 101u) << r.out;
   EXPECT_EQ(csv[0], "x_m,y_m,z_m,yaw_deg,pitch_deg,clearance_m");
   for (std::size_t i = 1; i < csv.size(); ++i) {
-    std::stringstream row(csv[i]);
-    std::vector<double> v;
-    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    const std::vector<double> v = numbers(csv[i]);
     ASSERT_EQ(v.size(), 6u) << csv[i];
     EXPECT_GE(v[2], 2.0) << csv[i];         // above the minimum flight altitude
     EXPECT_NEAR(v[4], 45.0, 1e-9);          // mount pitch
@@ -88,9 +94,7 @@ TEST(HullCommand, AFarMeshFileIsPlacedOnTheGround) {
   const std::vector<std::string> csv = lines(dir + "/candidates.csv");
   ASSERT_GT(csv.size(), 50u) << r.out;
   for (std::size_t i = 1; i < csv.size(); ++i) {
-    std::stringstream row(csv[i]);
-    std::vector<double> v;
-    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    const std::vector<double> v = numbers(csv[i]);
     // The box is the 16 x 12 x 9 m building plus 2 m; the hull wraps it (and the ground layer)
     // at 5 m, a few metres more where the wrap rounds the slab's edges. Unplaced, they would be
     // half a million metres away.
@@ -109,9 +113,7 @@ TEST(HullCommand, AGltfSceneIsReadZUpAndPlaced) {
   const std::vector<std::string> csv = lines(dir + "/candidates.csv");
   ASSERT_EQ(csv.size(), 101u) << r.out;
   for (std::size_t i = 1; i < csv.size(); ++i) {
-    std::stringstream row(csv[i]);
-    std::vector<double> v;
-    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    const std::vector<double> v = numbers(csv[i]);
     // Around the building and at most hull offset + 2 m above its 9 m top (turned the wrong way
     // the building would be 12 m tall).
     EXPECT_LE(std::hypot(v[0], v[1]), 20.0) << csv[i];

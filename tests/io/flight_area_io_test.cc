@@ -26,6 +26,16 @@ std::string writeTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
+// readPolygonFile's InputError message for `path`, or "no error".
+std::string errorOf(const std::string& path) {
+  try {
+    readPolygonFile(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 // A polygon as Google Earth writes it: lon,lat,alt tuples, ring closed, CCW.
 const char* kGoogleEarthKml = R"(<?xml version="1.0" encoding="UTF-8"?>
 <kml xmlns="http://www.opengis.net/kml/2.2" xmlns:gx="http://www.google.com/kml/ext/2.2">
@@ -155,14 +165,6 @@ TEST(FlightAreaIo, KmzGivesTheRingOfItsKml) {
 }
 
 TEST(FlightAreaIo, DamagedKmzIsNamed) {
-  auto errorOf = [](const std::string& path) {
-    try {
-      readPolygonFile(path);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   const std::string not_zip = writeTemp("text.kmz", kGoogleEarthKml);
   EXPECT_EQ(errorOf(not_zip), not_zip + ": not a ZIP archive, or a truncated one (no end of central directory record)");
   const std::string no_kml = writeTemp("nokml.kmz", zipStored({{"a.txt", "x"}}));
@@ -207,14 +209,10 @@ std::string qgcPlan(const std::string& polygons, const std::string& circles, con
   "geoFence": {"version": 2, "polygons": [)" + polygons + R"(], "circles": [)" + circles + R"(]},
   "rallyPoints": {"version": 2, "points": []}})";
 }
+// The message for a plan with `text`, after the file's name.
 std::string errorOfPlan(const std::string& text) {
   const std::string path = writeTemp("area.plan", text);
-  try {
-    readPolygonFile(path);
-  } catch (const InputError& e) {
-    return std::string(e.what()).substr(path.size());
-  }
-  return "no error";
+  return errorOf(path).substr(path.size());
 }
 
 TEST(FlightAreaIo, QgcPlanGivesItsGeofence) {
@@ -298,20 +296,10 @@ TEST(FlightAreaIo, MissionPlannerPolyWithItsClosingVertexAndLocaleCommas) {
   ASSERT_EQ(de.size(), 3u);
   EXPECT_DOUBLE_EQ(de[1].longitude_deg, 7.0866);
   const std::string bad = writeTemp("bad.poly", "#saved by Mission Planner 1.3.80\n50.7258 7.086\n50.7258\n");
-  try {
-    readPolygonFile(bad);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), bad + ": line 3 \"50.7258\" is not \"latitude longitude\" in degrees");
-  }
+  EXPECT_EQ(errorOf(bad), bad + ": line 3 \"50.7258\" is not \"latitude longitude\" in degrees");
   const std::string two = writeTemp("two.poly", "#saved by Mission Planner 1.3.80\nName:a\n50.7 7.0\n50.7 7.1\n"
                                                 "50.8 7.1\nName:b\n50.6 7.0\n");
-  try {
-    readPolygonFile(two);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), two + ": line 6: a second polygon; the flight area is one polygon");
-  }
+  EXPECT_EQ(errorOf(two), two + ": line 6: a second polygon; the flight area is one polygon");
 }
 
 TEST(FlightAreaIo, BoxFromPolygon) {
