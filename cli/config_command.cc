@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/replan_support.h"
 #include "io/config_io.h"
 
 namespace vantage::cli {
@@ -19,8 +20,9 @@ Command addConfigCommand(CLI::App& app) {
   auto* print = sub->add_flag("--print-defaults", args->print_defaults,
                               "Write the full default mission file to standard output");
   auto* check = sub->add_option("--check", args->check,
-                                "Validate a mission file ('-' reads standard input); exit 0 if valid, "
-                                "2 with file:line and the rule broken otherwise");
+                                "Validate a mission file ('-' reads standard input) as plan reads it, its "
+                                "flight area file and the operator checks included; exit 0 if valid, 2 "
+                                "with file:line and the rule broken, 3 for an unreadable area file");
   print->excludes(check);
   sub->callback([sub, print, check] {
     if (print->count() == 0 && check->count() == 0)
@@ -32,7 +34,7 @@ Command addConfigCommand(CLI::App& app) {
               std::cout << io::configToYaml(mission::Config{}, true);
               return 0;
             }
-            io::loadConfig(args->check);
+            loadMission(args->check);  // the file, its flight area and the operator checks
             std::cout << (args->check == "-" ? std::string("<stdin>") : args->check) << ": ok\n";
             return 0;
           }};

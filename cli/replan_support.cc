@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 
 #include "cli/sim_setup.h"
@@ -72,6 +73,12 @@ MissionSetup loadMission(const std::string& path, const PriorBox& prior) {
     const auto keys = io::overlayConfig(s.config, text, name);
     s.box_given = keys.count("mission.box_min_m") + keys.count("mission.box_max_m") > 0;
     start_given = keys.count("mission.start_m") > 0;
+    // A relative flight area file is beside the mission file, wherever vantage runs from (made
+    // absolute, so that run.yaml still finds it).
+    std::filesystem::path area(s.config.area.polygon_file);
+    if (path != "-" && !area.empty() && area.is_relative())
+      s.config.area.polygon_file =
+          std::filesystem::absolute(std::filesystem::path(path).parent_path() / area).lexically_normal().string();
   }
   const std::optional<Box> prior_box = prior ? prior(s.config, start_given) : std::nullopt;
   const bool polygon = !s.config.area.polygon_file.empty() || !s.config.area.polygon_latlon.empty();

@@ -37,7 +37,7 @@ struct AreaOptions {
   }
   template <class V>
   void fields(V& v) {
-    v("polygon_file", polygon_file, "flight area polygon: a KML, KMZ, GeoJSON, QGroundControl .plan (its geofence) or Mission Planner .poly file (\"\" = none)");
+    v("polygon_file", polygon_file, "flight area polygon: a KML, KMZ, GeoJSON, QGroundControl .plan (its geofence) or Mission Planner .poly file, relative to this file (\"\" = none)");
     v("polygon_latlon", polygon_latlon, "flight area polygon inline: \"lat,lon; lat,lon; ...\"");
     v("min_height_m", min_height_m, "box floor above home when the box comes from the polygon");
     v("max_height_m", max_height_m, "box top above home when the box comes from the polygon");

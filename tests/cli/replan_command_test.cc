@@ -343,6 +343,25 @@ TEST(PlanCommand, APolygonGivesTheBoxAndTheGeofence) {
   // The box is the rectangle inset by offset 5 + clearance 1 + 1 m, 0 to 20 m high.
   const std::string run = readBytes(dir + "/out/run.yaml");
   EXPECT_NE(run.find("box_max_m: [18."), std::string::npos) << run.substr(0, 300);
+
+  // The same rectangle as a Mission Planner .poly beside the mission file, named relative to it
+  // (vantage runs from elsewhere): the same geofence. config --check reads it too.
+  fs::create_directories(dir + "/site");
+  writeFile(dir + "/site/area.poly",
+            "#saved by Mission Planner 1.3.80\n50.725955 7.085945\n50.725955 7.086655\n50.726495 7.086655\n"
+            "50.726495 7.085945\n50.725955 7.085945\n");
+  writeFile(dir + "/site/m.yaml",
+            "area:\n  polygon_file: area.poly\n  max_height_m: 20.0\nmission:\n  max_views: 12\n");
+  const Outcome check = runVantage("config --check " + dir + "/site/m.yaml");
+  EXPECT_EQ(check.code, 0) << check.out;
+  const Outcome beside = runVantage("plan --mission " + dir + "/site/m.yaml --out " + dir + "/out_poly");
+  ASSERT_EQ(beside.code, 0) << beside.out;
+  EXPECT_EQ(loadJson(dir + "/out_poly/plan.json").at("geofence_m"), plan.at("geofence_m"));
+  writeFile(dir + "/site/area.poly", "#saved by Mission Planner 1.3.80\n50.725955 east\n");
+  const Outcome broken = runVantage("config --check " + dir + "/site/m.yaml");
+  EXPECT_EQ(broken.code, 3) << broken.out;
+  EXPECT_EQ(errorLine(broken.out),
+            dir + "/site/area.poly: line 2 \"50.725955 east\" is not \"latitude longitude\" in degrees");
 }
 
 TEST(IntegrateCommand, NeedsAMissionToCreateAMap) {
