@@ -3,6 +3,7 @@
 // simulated exploration on it. Writes every waypoint format, plan.json and run.yaml.
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "cli/commands.h"
 #include "cli/sim_setup.h"
 #include "cli/replan_support.h"
+#include "cli/simulation_run.h"
 #include "cli/survey_router.h"
 #include "core/error.h"
 #include "core/flight_area.h"
@@ -162,6 +164,7 @@ Command addPlanCommand(CLI::App& app) {
     std::string mission_file, prior, prior_utm, prior_offset, out, firmware = "px4";
     std::optional<int> views;
     int threads = 0;
+    bool quiet = false;
     MeshFlags mesh;
   };
   auto flags = std::make_shared<Flags>();
@@ -202,6 +205,7 @@ Command addPlanCommand(CLI::App& app) {
                   "px4 | ardupilot (for mission.plan and mission.waypoints)")
       ->capture_default_str();
   sub->add_option("--threads", flags->threads, "scoring threads with --prior (default: all cores)");
+  sub->add_flag("--quiet,-q", flags->quiet, "no progress display (with --prior)");
   Command command;
   command.app = sub;
   command.run = [flags]() {
@@ -257,7 +261,11 @@ Command addPlanCommand(CLI::App& app) {
       io::SimulatedSensor sensor(scene->mesh, config.camera, config.mission.seed);
       mission::Explorer explorer(config, sensor, {}, flags->threads);
       explorer.setGeofence(setup.polygon_m);
-      const mission::MissionResult r = explorer.run();
+      const bool tty = ::isatty(STDERR_FILENO);
+      const mission::MissionResult r = explorer.run([&](const mission::Progress& p) {
+        if (!flags->quiet) printProgress(p, "", tty);
+      });
+      if (!flags->quiet && tty) std::fprintf(stderr, "\n");
       plan = r.plan;
       if (setup.polygon_m.size() >= 3) plan.geofence_m = setup.polygon_m;
       what = std::string("exploration simulated on the prior ") + flags->prior + prior_frame + ": " +

@@ -41,6 +41,13 @@ double minClearanceToMesh(const io::DepthRenderer& renderer, const mission::Miss
 
 }  // namespace
 
+void printProgress(const mission::Progress& p, const std::string& label, bool tty) {
+  std::fprintf(stderr, "%s%sview %3d/%d  uncertainty %.4f  decision %6.3f s  mission %7.1f s  left %7.1f s%s",
+               tty ? "\r" : "", label.c_str(), p.view, p.max_views, p.global_uncertainty, p.decision_wall_s,
+               p.mission_time_s, p.time_limit_s - p.mission_time_s, tty ? "   " : "\n");
+  std::fflush(stderr);
+}
+
 SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& scene,
                                 const std::string& out_dir, int threads, bool progress,
                                 const std::string& label,
@@ -57,12 +64,7 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
   const bool tty = ::isatty(STDERR_FILENO);
   auto show = [&](const mission::Progress& p) {
     if (on_view) on_view(p);
-    if (!progress) return;
-    std::fprintf(stderr, "%s%sview %3d/%d  uncertainty %.4f  decision %6.3f s  mission %7.1f s  left %7.1f s%s",
-                 tty ? "\r" : "", label.c_str(), p.view, p.max_views, p.global_uncertainty,
-                 p.decision_wall_s, p.mission_time_s, p.time_limit_s - p.mission_time_s,
-                 tty ? "   " : "\n");
-    std::fflush(stderr);
+    if (progress) printProgress(p, label, tty);
   };
   SimulationOutcome out;
   out.config = config;

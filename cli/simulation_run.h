@@ -20,6 +20,11 @@ struct SimulationOutcome {
 // Loads the scene, runs the mission and writes every output into args.out. With `progress`, a
 // line per viewpoint goes to standard error.
 SimulationOutcome runSimulation(const SimArgs& args, bool progress);
+
+// One progress line on stderr after a viewpoint ("view i/N  uncertainty ...  decision ... s
+// mission ... s  left ... s"), prefixed by `label`: rewritten in place on a terminal (end the run
+// with a newline then), one line per view otherwise.
+void printProgress(const mission::Progress& p, const std::string& label, bool tty);
 // Runs with an explicit configuration (compare: one start and method of the protocol).
 // `on_view` (optional) is called after every viewpoint, from the thread that runs the mission.
 SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& scene,
