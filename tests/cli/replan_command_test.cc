@@ -156,6 +156,7 @@ TEST(PlanCommand, WithAMeshPriorAndNoBoxTheBoxIsThePriorPlusTwoMetres) {
                                "/cube.ply --out " + dir + "/out");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("exploration simulated on the prior"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("view   1/3  uncertainty "), std::string::npos) << r.out;  // progress, one line per view
   EXPECT_TRUE(fs::exists(dir + "/out/mission.plan"));
   const nlohmann::json plan = loadJson(dir + "/out/plan.json");
   int views = 0;
@@ -176,8 +177,9 @@ TEST(PlanCommand, WithAMeshPriorAndNoBoxTheBoxIsThePriorPlusTwoMetres) {
     obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
   writeFile(dir + "/cube_yup_cm.obj", obj);
   const Outcome turned = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir +
-                                    "/cube_yup_cm.obj --mesh-up y --mesh-scale 0.01 --out " + dir + "/out2");
+                                    "/cube_yup_cm.obj --mesh-up y --mesh-scale 0.01 --quiet --out " + dir + "/out2");
   ASSERT_EQ(turned.code, 0) << turned.out;
+  EXPECT_EQ(turned.out.find("uncertainty "), std::string::npos) << turned.out;  // --quiet
   const std::string run2 = readBytes(dir + "/out2/run.yaml");
   EXPECT_NE(run2.find("box_min_m: [-4.0, -4.0, 0.0]"), std::string::npos) << run2.substr(0, 400);
   EXPECT_NE(run2.find("box_max_m: [4.0, 4.0, 6.0]"), std::string::npos);
