@@ -109,7 +109,8 @@ TEST_F(GltfReader, NodeTreeStripsFansAndSparseAccessors) {
     EXPECT_LT((m.vertices_m[v] - child[v]).norm(), 1e-6f) << v;
     EXPECT_LT((m.vertices_m[4 + v] - plain[v]).norm(), 1e-6f) << v;
   }
-  // A strip's second triangle is (2, 1, 3) in the file's winding (vertices 1, 0, 2 of it swapped).
+  // A strip's second triangle covers vertices 1, 2, 3; its first two are swapped, (2, 1, 3), to
+  // keep the first's winding (a rotation of the specification's (1, 3, 2)).
   EXPECT_EQ(m.triangles[0], Eigen::Vector3i(0, 1, 2));
   EXPECT_EQ(m.triangles[1], Eigen::Vector3i(2, 1, 3));
   EXPECT_EQ(m.triangles[2], Eigen::Vector3i(4, 5, 6));
