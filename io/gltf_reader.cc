@@ -84,7 +84,7 @@ std::uint32_t le32(const std::string& d, std::size_t at) {
 bool extensionReadable(const std::string& name) {
   for (const char* prefix : {"KHR_materials_", "KHR_texture_", "EXT_texture_", "KHR_lights_"})
     if (name.rfind(prefix, 0) == 0) return true;
-  return name == "KHR_mesh_quantization";
+  return name == "KHR_mesh_quantization" || name == "EXT_mesh_gpu_instancing";
 }
 
 // Byte offsets and lengths are held to 2^53 (the integers JSON numbers hold exactly), so that
@@ -336,7 +336,8 @@ class GltfFile {
     const json& type_name = member(acc, "type", w);
     if (type_name != want)
       fail(w + ".type", type_name.dump() + ", expected \"" + want + "\" for " + where);
-    const int components = std::string(want) == "VEC3" ? 3 : 1;
+    const std::string type_want = want;
+    const int components = type_want == "VEC4" ? 4 : (type_want == "VEC3" ? 3 : 1);
     const std::int64_t type =
         integer(member(acc, "componentType", w), w + ".componentType", 5120, 5126);
     if (componentSize(type) == 0 ||
@@ -443,6 +444,50 @@ class GltfFile {
     return roots;
   }
 
+  // The node's instances (EXT_mesh_gpu_instancing: a translation, rotation and scale per
+  // instance, applied before the node's own transform), or the identity once without it.
+  std::vector<Eigen::Matrix4d> instanceTransforms(const json& node, const std::string& where) {
+    const json* ext = nullptr;
+    if (node.contains("extensions") && node.at("extensions").is_object() &&
+        node.at("extensions").contains("EXT_mesh_gpu_instancing"))
+      ext = &node.at("extensions").at("EXT_mesh_gpu_instancing");
+    if (ext == nullptr) return {Eigen::Matrix4d::Identity()};
+    const std::string w = where + ".extensions.EXT_mesh_gpu_instancing.attributes";
+    const json& attributes =
+        member(*ext, "attributes", where + ".extensions.EXT_mesh_gpu_instancing");
+    std::vector<double> t, r, s;
+    std::size_t count = 0;
+    auto read = [&](const char* key, const char* type, int n, std::vector<double>& out) {
+      if (!attributes.contains(key)) return;
+      out = accessor(attributes.at(key), w + "." + key, type, false);
+      const std::size_t c = out.size() / static_cast<std::size_t>(n);
+      if (count != 0 && c != count)
+        fail(w + "." + key,
+             std::to_string(c) + " instances, but another attribute has " + std::to_string(count));
+      count = c;
+    };
+    read("TRANSLATION", "VEC3", 3, t);
+    read("ROTATION", "VEC4", 4, r);
+    read("SCALE", "VEC3", 3, s);
+    if (count == 0) fail(w, "has no TRANSLATION, ROTATION or SCALE");
+    std::vector<Eigen::Matrix4d> out(count, Eigen::Matrix4d::Identity());
+    for (std::size_t i = 0; i < count; ++i) {
+      Eigen::Matrix3d rs = Eigen::Matrix3d::Identity();
+      if (!r.empty()) {
+        const Eigen::Quaterniond q(r[4 * i + 3], r[4 * i], r[4 * i + 1],
+                                   r[4 * i + 2]);  // x, y, z, w
+        if (!(q.norm() > 1e-9))
+          fail(w + ".ROTATION", "instance " + std::to_string(i) + " is not a unit quaternion");
+        rs = q.normalized().toRotationMatrix();
+      }
+      if (!s.empty()) rs = rs * Eigen::Vector3d(s[3 * i], s[3 * i + 1], s[3 * i + 2]).asDiagonal();
+      out[i].block<3, 3>(0, 0) = rs;
+      if (!t.empty())
+        out[i].block<3, 1>(0, 3) = Eigen::Vector3d(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
+    }
+    return out;
+  }
+
   void addNodeTree(std::size_t root, const Eigen::Matrix4d& parent, RawMesh& mesh) {
     std::vector<std::pair<std::size_t, Eigen::Matrix4d>> stack{{root, parent}};
     if (reached_.empty()) reached_.assign(array("nodes").size(), false);
@@ -455,8 +500,11 @@ class GltfFile {
       reached_[k] = true;
       const json& node = array("nodes")[k];
       const Eigen::Matrix4d world = up * localTransform(node, where);
-      if (node.contains("mesh"))
-        addMesh(indexInto(node.at("mesh"), "meshes", where + ".mesh"), world, mesh);
+      if (node.contains("mesh")) {
+        const std::size_t m = indexInto(node.at("mesh"), "meshes", where + ".mesh");
+        for (const Eigen::Matrix4d& instance : instanceTransforms(node, where))
+          addMesh(m, world * instance, mesh);
+      }
       if (node.contains("children")) {
         if (!node.at("children").is_array()) fail(where + ".children", "is not an array");
         for (const auto& c : node.at("children"))

@@ -3,8 +3,8 @@
 // readMesh. Only geometry is read: the default scene's node tree, each node's transform (matrix
 // or translation, rotation, scale) applied to its mesh's triangle primitives (triangles, strips,
 // fans; indexed or not; positions as floats or, with KHR_mesh_quantization, as normalised or
-// plain integers; sparse accessors). Materials, textures, animation, skins and morph targets are
-// ignored (the rest pose is read).
+// plain integers; sparse accessors), once per instance with EXT_mesh_gpu_instancing. Materials,
+// textures, animation, skins and morph targets are ignored (the rest pose is read).
 
 #include <string>
 #include <vector>

@@ -122,6 +122,23 @@ TEST_F(GltfReader, NodeTreeStripsFansAndSparseAccessors) {
   EXPECT_EQ(corner(4, 2), Eigen::Vector3f(0, 3, 0));
 }
 
+TEST_F(GltfReader, GpuInstancesAreEachDrawn) {
+  // instances_plain.glb draws one triangle from three nodes (translation, rotation, scale);
+  // `gltf-transform instance` made instances.glb from it: one node with EXT_mesh_gpu_instancing
+  // (TRANSLATION, ROTATION, SCALE accessors), which the extension's fallback would draw once.
+  const TriangleMesh plain = readMesh(kGltf + "/instances_plain.glb");
+  const TriangleMesh instanced = readMesh(kGltf + "/instances.glb");
+  ASSERT_EQ(plain.triangles.size(), 3u);
+  ASSERT_EQ(instanced.triangles.size(), 3u);
+  ASSERT_EQ(instanced.vertices_m.size(), plain.vertices_m.size());
+  for (std::size_t v = 0; v < plain.vertices_m.size(); ++v)
+    EXPECT_LT((instanced.vertices_m[v] - plain.vertices_m[v]).norm(), 1e-6f) << v;
+  // Node b by hand: (1, 0, 0) turned +90 deg about y is (0, 0, -1), + (5, 0, 0); z up: (5, 1, 0).
+  EXPECT_LT((instanced.vertices_m[4] - Eigen::Vector3f(5, 1, 0)).norm(), 1e-6f);
+  // Node c: (0, 1, 0) scaled by (2, 3, 1) is (0, 3, 0), + (0, 2, 5); z up: (0, -5, 5).
+  EXPECT_LT((instanced.vertices_m[8] - Eigen::Vector3f(0, -5, 5)).norm(), 1e-6f);
+}
+
 TEST_F(GltfReader, MeshPlacementAppliesAfterTheTurnToZUp) {
   MeshPlacement placement;
   placement.scale = 0.5;
