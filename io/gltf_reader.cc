@@ -390,29 +390,34 @@ class GltfFile {
   }
 
   // ------------------------------------------------------------ scene graph
-  Eigen::Matrix4d localTransform(const json& node, const std::string& where) const {
+  // T R S from a translation, an (x, y, z, w) quaternion and a scale, each optional (null);
+  // `where` names the rotation in the message for a zero quaternion.
+  Eigen::Matrix4d trs(const double* t, const double* q, const double* s,
+                      const std::string& where) const {
     Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    if (t != nullptr) m.block<3, 1>(0, 3) = Eigen::Vector3d(t[0], t[1], t[2]);
+    Eigen::Matrix3d rs = Eigen::Matrix3d::Identity();
+    if (q != nullptr) {
+      const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+      if (!(quat.norm() > 1e-9)) fail(where, "is not a unit quaternion");
+      rs = quat.normalized().toRotationMatrix();
+    }
+    if (s != nullptr) rs = rs * Eigen::Vector3d(s[0], s[1], s[2]).asDiagonal();
+    m.block<3, 3>(0, 0) = rs;
+    return m;
+  }
+
+  Eigen::Matrix4d localTransform(const json& node, const std::string& where) const {
     if (node.contains("matrix")) {
       const std::vector<double> a = numbers(node, "matrix", where, 16);
       return Eigen::Map<const Eigen::Matrix4d>(a.data());  // column-major, as Eigen's default
     }
-    if (node.contains("translation")) {
-      const auto t = numbers(node, "translation", where, 3);
-      m.block<3, 1>(0, 3) = Eigen::Vector3d(t[0], t[1], t[2]);
-    }
-    Eigen::Matrix3d rs = Eigen::Matrix3d::Identity();
-    if (node.contains("rotation")) {
-      const auto q = numbers(node, "rotation", where, 4);  // x, y, z, w
-      const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
-      if (!(quat.norm() > 1e-9)) fail(where + ".rotation", "is not a unit quaternion");
-      rs = quat.normalized().toRotationMatrix();
-    }
-    if (node.contains("scale")) {
-      const auto s = numbers(node, "scale", where, 3);
-      rs = rs * Eigen::Vector3d(s[0], s[1], s[2]).asDiagonal();
-    }
-    m.block<3, 3>(0, 0) = rs;
-    return m;
+    std::vector<double> t, q, s;
+    if (node.contains("translation")) t = numbers(node, "translation", where, 3);
+    if (node.contains("rotation")) q = numbers(node, "rotation", where, 4);
+    if (node.contains("scale")) s = numbers(node, "scale", where, 3);
+    return trs(t.empty() ? nullptr : t.data(), q.empty() ? nullptr : q.data(),
+               s.empty() ? nullptr : s.data(), where + ".rotation");
   }
 
   // The default scene's root nodes (or every node no other node names as a child), with the
@@ -470,21 +475,11 @@ class GltfFile {
     read("ROTATION", "VEC4", 4, r);
     read("SCALE", "VEC3", 3, s);
     if (count == 0) fail(w, "has no TRANSLATION, ROTATION or SCALE");
-    std::vector<Eigen::Matrix4d> out(count, Eigen::Matrix4d::Identity());
-    for (std::size_t i = 0; i < count; ++i) {
-      Eigen::Matrix3d rs = Eigen::Matrix3d::Identity();
-      if (!r.empty()) {
-        const Eigen::Quaterniond q(r[4 * i + 3], r[4 * i], r[4 * i + 1],
-                                   r[4 * i + 2]);  // x, y, z, w
-        if (!(q.norm() > 1e-9))
-          fail(w + ".ROTATION", "instance " + std::to_string(i) + " is not a unit quaternion");
-        rs = q.normalized().toRotationMatrix();
-      }
-      if (!s.empty()) rs = rs * Eigen::Vector3d(s[3 * i], s[3 * i + 1], s[3 * i + 2]).asDiagonal();
-      out[i].block<3, 3>(0, 0) = rs;
-      if (!t.empty())
-        out[i].block<3, 1>(0, 3) = Eigen::Vector3d(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
-    }
+    std::vector<Eigen::Matrix4d> out;
+    for (std::size_t i = 0; i < count; ++i)
+      out.push_back(trs(t.empty() ? nullptr : &t[3 * i], r.empty() ? nullptr : &r[4 * i],
+                        s.empty() ? nullptr : &s[3 * i],
+                        w + ".ROTATION[" + std::to_string(i) + "]"));
     return out;
   }
 
