@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/little_endian.h"
 
 #if __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
 #error "io/gltf_reader.cc reads glTF's little-endian buffers by memcpy: little-endian hosts only"
@@ -72,12 +73,6 @@ std::string percentDecode(const std::string& s) {
     }
   }
   return out;
-}
-
-std::uint32_t le32(const std::string& d, std::size_t at) {
-  std::uint32_t v;
-  std::memcpy(&v, d.data() + at, 4);
-  return v;
 }
 
 // Extensions a file may require that change nothing in its geometry, or that this reader reads.
@@ -163,7 +158,7 @@ class GltfFile {
     if (data_.size() >= 4 && data_.compare(0, 4, "glTF") == 0) {
       if (data_.size() < 20)
         throw InputError(path_ + ": truncated GLB: " + std::to_string(data_.size()) + " bytes");
-      const std::uint32_t version = le32(data_, 4), length = le32(data_, 8);
+      const std::uint32_t version = readLe32(data_, 4), length = readLe32(data_, 8);
       if (version != 2)
         throw InputError(path_ + ": GLB version " + std::to_string(version) +
                          ": only glTF 2.0 is read");
@@ -173,7 +168,7 @@ class GltfFile {
       std::size_t at = 12;
       bool first = true;
       while (at + 8 <= length) {
-        const std::uint32_t chunk_length = le32(data_, at), type = le32(data_, at + 4);
+        const std::uint32_t chunk_length = readLe32(data_, at), type = readLe32(data_, at + 4);
         if (at + 8 + chunk_length > length)
           throw InputError(path_ + ": truncated GLB: a chunk of " + std::to_string(chunk_length) +
                            " bytes at byte " + std::to_string(at) + " runs past the end");

@@ -6,16 +6,14 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "io/little_endian.h"
 #include "io/zip_writer.h"
 
 namespace vantage::io {
 namespace {
 
-std::uint32_t u16(const std::string& b, std::size_t at) {
-  return static_cast<std::uint32_t>(static_cast<unsigned char>(b[at])) |
-         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 1])) << 8;
-}
-std::uint32_t u32(const std::string& b, std::size_t at) { return u16(b, at) | u16(b, at + 2) << 16; }
+using detail::readLe16;
+using detail::readLe32;
 
 struct Member {
   std::string name;
@@ -29,27 +27,27 @@ std::vector<Member> centralDirectory(const std::string& zip, const std::string& 
   std::size_t end = std::string::npos;
   const std::size_t lowest = zip.size() > 22 + 65535 ? zip.size() - 22 - 65535 : 0;
   for (std::size_t at = zip.size() - 22 + 1; at-- > lowest;)
-    if (u32(zip, at) == 0x06054b50u) {
+    if (readLe32(zip, at) == 0x06054b50u) {
       end = at;
       break;
     }
   if (end == std::string::npos) throw not_zip;
-  const std::uint32_t count = u16(zip, end + 10), dir_size = u32(zip, end + 12), dir_at = u32(zip, end + 16);
+  const std::uint32_t count = readLe16(zip, end + 10), dir_size = readLe32(zip, end + 12), dir_at = readLe32(zip, end + 16);
   if (static_cast<std::uint64_t>(dir_at) + dir_size > end)
     throw InputError(origin + ": truncated ZIP archive: the central directory lies beyond the file");
   std::vector<Member> out;
   std::size_t at = dir_at;
   for (std::uint32_t k = 0; k < count; ++k) {
-    if (at + 46 > end || u32(zip, at) != 0x02014b50u)
+    if (at + 46 > end || readLe32(zip, at) != 0x02014b50u)
       throw InputError(origin + ": damaged ZIP archive: central directory entry " + std::to_string(k));
     Member m;
-    m.flags = u16(zip, at + 8);
-    m.method = u16(zip, at + 10);
-    m.crc = u32(zip, at + 16);
-    m.compressed = u32(zip, at + 20);
-    m.size = u32(zip, at + 24);
-    const std::uint32_t name_len = u16(zip, at + 28), extra_len = u16(zip, at + 30), comment_len = u16(zip, at + 32);
-    m.local_offset = u32(zip, at + 42);
+    m.flags = readLe16(zip, at + 8);
+    m.method = readLe16(zip, at + 10);
+    m.crc = readLe32(zip, at + 16);
+    m.compressed = readLe32(zip, at + 20);
+    m.size = readLe32(zip, at + 24);
+    const std::uint32_t name_len = readLe16(zip, at + 28), extra_len = readLe16(zip, at + 30), comment_len = readLe16(zip, at + 32);
+    m.local_offset = readLe32(zip, at + 42);
     if (at + 46 + name_len > end)
       throw InputError(origin + ": damaged ZIP archive: central directory entry " + std::to_string(k));
     m.name = zip.substr(at + 46, name_len);
@@ -76,9 +74,9 @@ std::string zipMember(const std::string& zip, const std::string& name, const std
       throw InputError(where + " uses compression method " + std::to_string(m.method) +
                        " (only stored and deflated members can be read)");
     const std::size_t at = m.local_offset;
-    if (at + 30 > zip.size() || u32(zip, at) != 0x04034b50u)
+    if (at + 30 > zip.size() || readLe32(zip, at) != 0x04034b50u)
       throw InputError(where + ": damaged ZIP archive (no local header at offset " + std::to_string(at) + ")");
-    const std::size_t data = at + 30 + u16(zip, at + 26) + u16(zip, at + 28);
+    const std::size_t data = at + 30 + readLe16(zip, at + 26) + readLe16(zip, at + 28);
     if (data + m.compressed > zip.size()) throw InputError(where + " is truncated");
     std::string out(m.size, '\0');
     if (m.method == 0) {
