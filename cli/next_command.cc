@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/map_io.h"
+#include "mission/survey.h"
 
 namespace vantage::cli {
 
@@ -24,10 +25,14 @@ Command addNextCommand(CLI::App& app) {
       "next",
       "The next viewpoint(s) on the map from the vehicle's state, printed as JSON: pose\n"
       "(position_m, yaw_deg, pitch_deg), path_m, gain, cost breakdown, utility, return_time_s,\n"
-      "and t_critical_s, time_cost_active, decision_wall_s. STATE.json:\n"
-      "  {\"position_m\": [x, y, z], \"elapsed_s\": t, \"direction_of_motion\": [dx, dy, dz]}\n"
-      "(direction_of_motion optional, zero = hovering). With --out, the remaining mission (the\n"
-      "chosen views, return, landing) in every waypoint format plus plan.json.");
+      "and status, reason, t_critical_s, return_path_m, time_cost_active, decision_wall_s.\n"
+      "STATE.json:\n"
+      "  {\"position_m\": [x, y, z], \"elapsed_s\": t, \"direction_of_motion\": [dx, dy, dz],\n"
+      "   \"time_cost_active\": false}\n"
+      "(direction_of_motion optional, zero = hovering; time_cost_active optional: pass the last\n"
+      "reply's value to keep T(t) latched). Exit 4 with the reason when no return home can be\n"
+      "planned from the state or the state lies inside a structure. With --out, the remaining\n"
+      "mission (the chosen views, return, landing) in every waypoint format plus plan.json.");
   sub->add_option("--map", flags->map, "map stem or file (MAP.ot + MAP.vmap)")->required();
   sub->add_option("--state", flags->state, "vehicle state JSON file (\"-\" = standard input)")
       ->required();
@@ -58,8 +63,12 @@ Command addNextCommand(CLI::App& app) {
     std::vector<mission::RankedCandidate> chosen;
     nlohmann::json reply =
         decideJson(config, setup.polygon_m, map, state, flags->count, &chosen, flags->threads);
+    if (reply["status"] != "ok") {  // the state is unusable: say why, exit 4
+      std::cout << reply.dump(2) << "\n";
+      throw PlanningError(reply["reason"].get<std::string>());
+    }
     if (!flags->out.empty()) {
-      writePlanOutputs(remainingPlan(config, setup.polygon_m, map, state, chosen), config,
+      writePlanOutputs(mission::remainingPlan(config, setup.polygon_m, map, state, chosen), config,
                        flags->out);
       reply["out"] = flags->out;
     }

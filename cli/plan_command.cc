@@ -18,7 +18,6 @@
 #include "cli/sim_setup.h"
 #include "cli/replan_support.h"
 #include "cli/simulation_run.h"
-#include "cli/survey_router.h"
 #include "core/error.h"
 #include "core/flight_area.h"
 #include "io/atomic_file.h"
@@ -27,6 +26,7 @@
 #include "io/scene.h"
 #include "io/sim_sensor.h"
 #include "mission/explorer.h"
+#include "mission/survey.h"
 
 namespace vantage::cli {
 
@@ -254,10 +254,11 @@ Command addPlanCommand(CLI::App& app) {
     mission::MissionPlan plan;
     std::string what;
     if (!scene) {
-      plan = initialSurvey(config, setup.polygon_m);
+      plan = mission::initialSurvey(config, setup.polygon_m);
       what = "initial survey on the first hull (no prior)";
     } else {
       io::SimulatedSensor sensor(scene->mesh, config.camera, config.mission.seed);
+      io::checkStartOutsideScene(sensor.renderer(), config.mission.start_m);
       mission::Explorer explorer(config, sensor, {}, flags->threads);
       explorer.setGeofence(setup.polygon_m);
       const bool tty = ::isatty(STDERR_FILENO);

@@ -7,10 +7,10 @@
 #include <filesystem>
 
 #include "cli/sim_setup.h"
-#include "cli/survey_router.h"
 #include "core/camera.h"
 #include "core/check.h"
 #include "core/error.h"
+#include "core/flight_area.h"
 #include "io/atomic_file.h"
 #include "io/config_io.h"
 #include "io/export_all.h"
@@ -20,6 +20,7 @@
 #include "io/map_io.h"
 #include "io/pcd_io.h"
 #include "io/plan_io.h"
+#include "mission/routing.h"
 
 namespace vantage::cli {
 
@@ -228,6 +229,12 @@ mission::VehicleState parseState(const nlohmann::json& j, const std::string& ori
     throw InputError(origin + ": field \"elapsed_s\" must be a finite number >= 0 (got " +
                      e.dump() + ")");
   s.elapsed_s = e.get<double>();
+  if (j.contains("time_cost_active")) {
+    if (!j.at("time_cost_active").is_boolean())
+      throw InputError(origin + ": field \"time_cost_active\" must be true or false (got " +
+                       j.at("time_cost_active").dump() + ")");
+    s.time_cost_latched = j.at("time_cost_active").get<bool>();
+  }
   return s;
 }
 
@@ -268,6 +275,15 @@ nlohmann::json candidateJson(const mission::RankedCandidate& c) {
 
 }  // namespace
 
+const char* decisionStatusName(mission::DecisionStatus status) {
+  switch (status) {
+    case mission::DecisionStatus::Ok: return "ok";
+    case mission::DecisionStatus::NoReturn: return "no_return";
+    case mission::DecisionStatus::InsideStructure: return "inside_structure";
+  }
+  return "unknown";
+}
+
 nlohmann::json decideJson(const mission::Config& config,
                           const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
                           const mission::VehicleState& state, int count,
@@ -289,11 +305,27 @@ nlohmann::json decideJson(const mission::Config& config,
     views.push_back(candidateJson(c));
   }
   nlohmann::json j;
+  j["status"] = decisionStatusName(d.status);
+  if (d.status != mission::DecisionStatus::Ok) {
+    j["reason"] = d.message;
+  } else if (views.empty()) {
+    j["reason"] = d.sampled == 0 ? std::string("no candidate viewpoint could be sampled on the hull")
+                                 : "none of the " + std::to_string(d.sampled) + " candidates is valid: " +
+                                       std::to_string(d.dropped_no_path) + " without a clear path, " +
+                                       std::to_string(d.dropped_no_return) + " without a planned return home, " +
+                                       std::to_string(d.dropped_out_of_time) +
+                                       " dropped by the return guarantee (home out of time)";
+  } else {
+    j["reason"] = "";
+  }
   j["views"] = views;
   j["candidates_sampled"] = d.sampled;
   j["candidates_valid"] = static_cast<int>(d.ranked.size());
   j["t_critical_s"] = d.t_critical_s;
-  j["return_time_s"] = d.return_time_s;
+  if (d.status == mission::DecisionStatus::Ok) j["return_time_s"] = d.return_time_s;
+  nlohmann::json back = nlohmann::json::array();
+  for (const auto& p : d.return_path_m) back.push_back(vecJson(p));
+  j["return_path_m"] = back;
   j["time_cost_active"] = d.time_cost_active;
   j["decision_wall_s"] = d.wall_s;
   if (chosen) *chosen = std::move(picked);
@@ -306,25 +338,6 @@ std::vector<Eigen::Vector2d> geofenceFor(const mission::Config& config,
   const Box b = mission::planningBounds(config);
   return {
       b.min_m.head<2>(), {b.max_m.x(), b.min_m.y()}, b.max_m.head<2>(), {b.min_m.x(), b.max_m.y()}};
-}
-
-mission::MissionPlan remainingPlan(const mission::Config& config,
-                                   const std::vector<Eigen::Vector2d>& polygon_m,
-                                   const VoxelGrid& map, const mission::VehicleState& state,
-                                   const std::vector<mission::RankedCandidate>& views) {
-  SurveyRouter router(config, polygon_m, map);
-  PlanBuilder b(config, polygon_m);
-  b.add(mission::WaypointKind::Transit, state.position_m, state.elapsed_s, 0.0,
-        router.returnFrom(state.position_m).time_s, false);
-  for (const auto& v : views) {
-    if (v.is_home) break;
-    geometry::Path p;
-    p.points_m = v.path_m;
-    if (!p.points_m.empty()) p.points_m.front() = b.position();
-    b.fly(p, router, true);
-  }
-  b.land(router.returnFrom(b.position()).path);
-  return b.finish();
 }
 
 void writePlanOutputs(const mission::MissionPlan& plan, const mission::Config& config,

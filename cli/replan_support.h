@@ -76,6 +76,9 @@ mission::VehicleState parseState(const nlohmann::json& j, const std::string& ori
 // The configuration `setup` adapted to `map` (box and map options are the map's).
 mission::Config configForMap(const MissionSetup& setup, const VoxelGrid& map);
 
+// "ok", "no_return", "inside_structure": the decision's "status" in JSON replies.
+const char* decisionStatusName(mission::DecisionStatus status);
+
 // Decides from `state` and returns the JSON reply of `vantage next` (top `count` views, the
 // candidates outside the flight area polygon dropped). `chosen` receives those views;
 // `threads`: scoring threads (0 = all cores).
@@ -83,12 +86,6 @@ nlohmann::json decideJson(const mission::Config& config,
                           const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
                           const mission::VehicleState& state, int count,
                           std::vector<mission::RankedCandidate>* chosen = nullptr, int threads = 0);
-
-// The remaining mission from `state`: the paths to the chosen views, then return and landing.
-mission::MissionPlan remainingPlan(const mission::Config& config,
-                                   const std::vector<Eigen::Vector2d>& polygon_m,
-                                   const VoxelGrid& map, const mission::VehicleState& state,
-                                   const std::vector<mission::RankedCandidate>& views);
 
 // The geofence written with a plan: the polygon, else the planning rectangle around the box.
 std::vector<Eigen::Vector2d> geofenceFor(const mission::Config& config,

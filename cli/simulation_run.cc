@@ -52,11 +52,11 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
                                 const std::string& out_dir, int threads, bool progress,
                                 const std::string& label,
                                 const std::function<void(const mission::Progress&)>& on_view) {
+  io::SimulatedSensor sensor(scene.mesh, config.camera, config.mission.seed);
+  io::checkStartOutsideScene(sensor.renderer(), config.mission.start_m);
   io::makeDirectories(out_dir);
   io::writeConfig(config, out_dir + "/run.yaml");
   writeSceneJson(scene, out_dir + "/scene.json");
-
-  io::SimulatedSensor sensor(scene.mesh, config.camera, config.mission.seed);
   VoxelGrid truth_grid(config.mission.box, config.map);
   std::vector<std::int64_t> truth = io::groundTruthSurfaceVoxels(scene.mesh, truth_grid);
   mission::Explorer explorer(config, sensor, std::move(truth), threads);
@@ -100,21 +100,22 @@ void printSummary(const SimulationOutcome& o, std::ostream& out) {
   const auto& r = o.result;
   char line[512];
   std::snprintf(line, sizeof line,
-                "status: %s (%s)\nviews: %zu   mission time: %.1f s of %.0f s   path: %.1f m   landed: %s\n",
+                "status: %s (%s)\nviews: %zu   mission time: %.1f s of %.0f s   path: %.1f m   landed: %s"
+                "   return: %s   t_critical: %.1f s\n",
                 mission::statusName(r.status), r.reason.c_str(), r.views.size(), r.mission_time_s,
-                o.config.mission.time_limit_s, r.path_length_m, r.landed ? "yes" : "no");
+                o.config.mission.time_limit_s, r.path_length_m, r.landed ? "yes" : "no",
+                mission::returnTriggerName(r.return_trigger), r.t_critical_s);
   out << line;
   if (!r.views.empty()) {
     const auto& v = r.views.back();
     std::vector<double> d;
     for (const auto& x : r.views) d.push_back(x.decision_wall_s);
-    std::sort(d.begin(), d.end());
     std::snprintf(line, sizeof line,
                   "global uncertainty: %.4f   explored voxels: %lld   surface observed: %.1f %%  "
                   "(sigma <= 0.1 m: %.1f %%)\ndecision time: median %.3f s   min clearance to the "
                   "mesh: %.2f m\n",
                   v.global_uncertainty, static_cast<long long>(v.explored_voxels),
-                  100.0 * v.surface_observed_frac, 100.0 * v.surface_good_frac, d[d.size() / 2],
+                  100.0 * v.surface_observed_frac, 100.0 * v.surface_good_frac, io::percentile(d, 50.0),
                   o.min_clearance_to_mesh_m);
     out << line;
   }

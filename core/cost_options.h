@@ -17,6 +17,9 @@ struct CostOptions {
   double altitude_weight_min_per_m = 300;     // z(t) (Table 1)
   double altitude_weight_max_per_m = 4000;
   double ramp_start_fraction = 0.8;           // Eq. (18): w = w_min at this share of t_max
+  // Where the dynamic weights ramp: "remaining_time" (w_min at the latched t_critical, w_max at
+  // t_max - t_reserve; docs/model.md) or "time_limit" (Eq. 18 as printed).
+  std::string weight_ramp = "remaining_time";
 
   void validate() const {
     requireNonNegative("cost.distance_weight_per_m", distance_weight_per_m);
@@ -26,6 +29,8 @@ struct CostOptions {
               start_distance_weight_max_per_m, "_per_m");
     checkPair("cost.altitude_weight", altitude_weight_min_per_m, altitude_weight_max_per_m, "_per_m");
     requireOpenRange("cost.ramp_start_fraction", ramp_start_fraction, 0.0, 1.0);
+    if (weight_ramp != "remaining_time" && weight_ramp != "time_limit")
+      failOption("cost.weight_ramp", weight_ramp, "must be one of remaining_time, time_limit");
   }
 
   template <class V>
@@ -43,7 +48,11 @@ struct CostOptions {
       "z(t): cost per metre of altitude, w_min (Table 1)");
     v("altitude_weight_max_per_m", altitude_weight_max_per_m, "z(t), w_max");
     v("ramp_start_fraction", ramp_start_fraction,
-      "Eq. (18): dynamic weights go from w_min at this share of t_max to w_max at t_max");
+      "Eq. (18): dynamic weights go from w_min at this share of t_max to w_max at t_max "
+      "(with weight_ramp: time_limit)");
+    v("weight_ramp", weight_ramp,
+      "remaining_time: dynamic weights ramp from w_min at t_critical to w_max at t_max - reserve_s; "
+      "time_limit: Eq. (18) as printed");
   }
 
  private:

@@ -19,6 +19,11 @@ struct Path {
   Eigen::Vector3d finalDirection() const;
 };
 
+// The part of `path` from its start up to arc length s_m, and the part from s_m to its end (s_m
+// clamped to [0, length]); the point at s_m ends the one and starts the other.
+Path pathPrefix(const Path& path, double s_m);
+Path pathSuffix(const Path& path, double s_m);
+
 // Angle in radians between two directions; 0 when either is (near) zero.
 double angleBetweenRad(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 

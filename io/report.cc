@@ -349,6 +349,11 @@ void writeMissionReport(const MissionResult& result, const std::string& status_n
   s["landed"] = result.landed;
   s["landing_time_s"] = jnum(result.landing_time_s);
   s["t_critical_s"] = jnum(result.t_critical_s);
+  s["return_trigger"] = returnTriggerName(result.return_trigger);
+  s["time_cost_views"] = std::count_if(result.views.begin(), result.views.end(),
+                                       [](const ViewRecord& v) { return v.time_cost_active; });
+  s["leg_replans"] = result.leg_replans;
+  s["return_replans"] = result.return_replans;
   s["final_global_uncertainty"] = last ? jnum(last->global_uncertainty) : ordered_json(nullptr);
   s["final_explored_voxels"] = last ? ordered_json(last->explored_voxels) : ordered_json(nullptr);
   s["final_surface_observed_frac"] = last ? jnum(last->surface_observed_frac) : ordered_json(nullptr);

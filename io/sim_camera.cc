@@ -265,4 +265,35 @@ double DepthRenderer::distanceToMesh(const Eigen::Vector3d& p) const {
   return std::sqrt(q.best_sq);
 }
 
+bool DepthRenderer::enclosedByMesh(const Eigen::Vector3d& p) const {
+  if (impl_->triangles.empty()) return false;
+  std::vector<Eigen::Vector3d> dirs{Eigen::Vector3d::UnitZ()};
+  for (int elevation = 0; elevation < 2; ++elevation)
+    for (int k = 0; k < 8; ++k) {
+      const double a = k * kPi / 4.0, e = elevation * kPi / 4.0;
+      dirs.emplace_back(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+    }
+  for (const Eigen::Vector3d& d : dirs) {
+    RTCRayHit rh;
+    rh.ray.org_x = static_cast<float>(p.x());
+    rh.ray.org_y = static_cast<float>(p.y());
+    rh.ray.org_z = static_cast<float>(p.z());
+    rh.ray.dir_x = static_cast<float>(d.x());
+    rh.ray.dir_y = static_cast<float>(d.y());
+    rh.ray.dir_z = static_cast<float>(d.z());
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.time = 0.0f;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect1(impl_->scene, &context, &rh);
+    if (rh.hit.geomID != impl_->mesh_geom) return false;  // open to the sky or the ground plane
+  }
+  return true;
+}
+
 }  // namespace vantage::io

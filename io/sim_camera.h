@@ -36,6 +36,10 @@ class DepthRenderer {
   // not part of it); +infinity for a mesh without triangles.
   double distanceToMesh(const Eigen::Vector3d& p) const;
 
+  // True when every one of 17 rays from `p` (straight up, and 8 azimuths at 0 and 45 degrees of
+  // elevation) meets a mesh triangle (ground excluded) at any distance: the point is inside or
+  // under a closed structure, with no way out sideways or up.
+  bool enclosedByMesh(const Eigen::Vector3d& p) const;
   int numTriangles() const;  // mesh triangles, ground excluded
 
  private:

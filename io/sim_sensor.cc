@@ -1,5 +1,8 @@
 #include "io/sim_sensor.h"
 
+#include "core/check.h"
+#include "core/error.h"
+
 namespace vantage::io {
 namespace {
 
@@ -22,6 +25,14 @@ bool SimulatedSensor::frameAt(const Pose& pose, double /*t_s*/, DepthFrame& out)
   out = renderer_.render(pose, camera_, camera_.render_image_size_px, splitmix64(seed_ + frame_count_));
   ++frame_count_;
   return true;
+}
+
+void checkStartOutsideScene(const DepthRenderer& renderer, const Eigen::Vector3d& start_m) {
+  if (renderer.enclosedByMesh(start_m + Eigen::Vector3d(0, 0, 0.5)))
+    throw ConfigError("mission.start_m",
+                      "mission.start_m = " + formatValue(start_m) +
+                          ": the start lies inside (or under) a closed structure of the scene: every "
+                          "ray from it upwards and sideways meets the mesh; put the start outside");
 }
 
 }  // namespace vantage::io

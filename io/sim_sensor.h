@@ -29,4 +29,8 @@ class SimulatedSensor : public mission::SensorSource {
   std::uint64_t frame_count_ = 0;
 };
 
+// ConfigError for a start (mission.start_m) that lies inside or under a closed structure of the
+// scene (DepthRenderer::enclosedByMesh, tested 0.5 m above it): no vertical take-off can leave it.
+void checkStartOutsideScene(const DepthRenderer& renderer, const Eigen::Vector3d& start_m);
+
 }  // namespace vantage::io

@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <optional>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <random>
 #include <thread>
 
+#include "core/check.h"
 #include "core/cost.h"
 #include "core/error.h"
 #include "core/flight_area.h"
@@ -22,6 +24,7 @@
 #include "geometry/path_planner.h"
 #include "mission/routing.h"
 #include "mission/time_model.h"
+#include "mission/timeline.h"
 
 namespace vantage::mission {
 
@@ -32,6 +35,16 @@ const char* statusName(MissionStatus status) {
     case MissionStatus::ReturnedHome: return "returned_home";
     case MissionStatus::TimeLimit: return "time_limit";
     case MissionStatus::NoCandidates: return "no_candidates";
+    case MissionStatus::NoReturn: return "no_return";
+  }
+  return "unknown";
+}
+
+const char* returnTriggerName(ReturnTrigger trigger) {
+  switch (trigger) {
+    case ReturnTrigger::None: return "none";
+    case ReturnTrigger::HomeCandidate: return "home_candidate";
+    case ReturnTrigger::Guarantee: return "guarantee";
   }
   return "unknown";
 }
@@ -50,6 +63,8 @@ struct Scored {
   bool is_home = false;
   bool valid = false;       // reachable and within the return guarantee
   std::string reason;       // why not valid
+  bool no_path = false;     // no clear path from the vehicle
+  bool no_return = false;   // no clear return home from it
   bool out_of_time = false; // dropped by the return guarantee
   geometry::Path path;      // from the current position to the candidate
   double path_length_m = 0, max_turn_rad = 0;
@@ -87,6 +102,35 @@ void predictedViews(const geometry::Path& path, double spacing_m, const Eigen::V
   out.push_back(poseAt(p.back()));
 }
 
+
+// Voxels of the box near `path` (cube within clearance + half a voxel of a point sampled every
+// half voxel) that are free now: a new frame that turns one of them non-free may block the path.
+std::vector<std::int64_t> freeVoxelsNear(const VoxelGrid& grid, const geometry::Path& path, double clearance_m) {
+  std::vector<std::int64_t> out;
+  const double s = grid.voxelSize(), reach = clearance_m + 0.5 * s;
+  const auto& p = path.points_m;
+  auto visit = [&](const Eigen::Vector3d& x) {
+    const Eigen::Vector3i lo = grid.keyOf(x - Eigen::Vector3d::Constant(reach));
+    const Eigen::Vector3i hi = grid.keyOf(x + Eigen::Vector3d::Constant(reach));
+    for (int z = std::max(0, lo.z()); z <= std::min(grid.nz() - 1, hi.z()); ++z)
+      for (int y = std::max(0, lo.y()); y <= std::min(grid.ny() - 1, hi.y()); ++y)
+        for (int xk = std::max(0, lo.x()); xk <= std::min(grid.nx() - 1, hi.x()); ++xk) {
+          const std::int64_t i = grid.index(xk, y, z);
+          if (grid.state(i) == VoxelState::Free) out.push_back(i);
+        }
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    visit(p[i]);
+    if (i + 1 == p.size()) break;
+    const double len = (p[i + 1] - p[i]).norm();
+    const int n = static_cast<int>(std::ceil(len / (0.5 * s)));
+    for (int k = 1; k < n; ++k) visit(p[i] + (p[i + 1] - p[i]) * (static_cast<double>(k) / n));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 }  // namespace
 
 struct Explorer::Impl {
@@ -98,18 +142,17 @@ struct Explorer::Impl {
   MapUpdater updater;
   std::unique_ptr<GainModel> gain_model;
   std::mt19937_64 rng;
-  FlightArea area;
   std::vector<Eigen::Vector2d> geofence_m;  // empty: the planning rectangle
-  Box planning_bounds;
   Eigen::Vector2d axis_xy;
   double pitch_rad;
   Eigen::Vector3d home_m;  // the start on the ground
 
-  // Vehicle state.
+  // Vehicle state at the decision.
   Eigen::Vector3d position_m;
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // of the last leg flown
-  double t_s = 0, distance_m = 0;
-  double t_critical_first_s = std::numeric_limits<double>::infinity();
+  double t_s = 0;
+  bool latched = false;  // T(t) = 1 from t_latched_s on (MODEL 6)
+  double t_latched_s = std::numeric_limits<double>::infinity();
   MissionResult result;
   DepthFrame frame;
 
@@ -123,9 +166,6 @@ struct Explorer::Impl {
         updater(c.map, c.camera),
         gain_model(makeGainModel(c.gain, c.camera, c.map)),
         rng(c.mission.seed) {
-    area.min_altitude_m = c.mission.min_altitude_m;
-    area.max_altitude_m = c.mission.max_altitude_m;
-    planning_bounds = planningBounds(c);
     axis_xy = c.mission.box.center().head<2>();
     pitch_rad = degToRad(c.camera.mount_pitch_deg);
     home_m = c.mission.start_m;
@@ -133,57 +173,89 @@ struct Explorer::Impl {
   }
 
   double clearance() const { return config.candidates.clearance_m; }
-
-  Router router(const geometry::PathPlanner& planner, const geometry::ClearanceField& field) const {
-    return Router(config, planner, field);
+  std::unique_ptr<MapRouter> routesOnMap() const {
+    return std::make_unique<MapRouter>(config, geofence_m, grid);
   }
 
   void integrateAt(const Pose& pose, double t) {
     if (sensor->frameAt(pose, t, frame)) updater.integrate(grid, frame);
   }
 
-  // Flies `path` from the current position, integrating frames at the frame rate.
-  void fly(const geometry::Path& path) {
-    if (path.points_m.size() < 2) return;
-    const auto samples = samplePath(path, config.mission.cruise_speed_mps, config.camera.frame_rate_hz,
-                                    t_s, axis_xy, pitch_rad);
-    for (std::size_t k = 1; k < samples.size(); ++k) {  // sample 0 is where we already are
-      integrateAt(samples[k].pose, samples[k].t_s);
-      result.trajectory.push_back(samples[k]);
+  // Flies `path` from the current position from time t0_s, integrating frames at the frame rate.
+  // When a frame turns a voxel near the rest of the path non-free, the rest is checked on a
+  // fresh clearance field; if it is blocked, `replan(from, routes)` gives a new path from where
+  // the vehicle is (not reachable: the flight stops there). Returns the path actually flown.
+  struct Flight {
+    geometry::Path flown;
+    bool completed = true;
+    int replans = 0;
+    std::string reason;  // why not completed
+  };
+  using Replan = std::function<geometry::PathResult(const Eigen::Vector3d&, const MapRouter&)>;
+  Flight fly(geometry::Path path, double t0_s, const Replan& replan) {
+    Flight f;
+    f.flown.points_m = {position_m};
+    double t = t0_s;
+    while (path.points_m.size() >= 2) {
+      std::vector<std::int64_t> watch = freeVoxelsNear(grid, path, clearance());
+      const auto samples = samplePath(path, config.mission.cruise_speed_mps, config.camera.frame_rate_hz, t,
+                                      axis_xy, pitch_rad);
+      bool rerouted = false;
+      for (std::size_t k = 1; k < samples.size(); ++k) {  // sample 0 is where we already are
+        integrateAt(samples[k].pose, samples[k].t_s);
+        result.trajectory.push_back(samples[k]);
+        bool changed = false;
+        for (std::int64_t i : watch) changed = changed || grid.state(i) != VoxelState::Free;
+        if (!changed || k + 1 == samples.size()) continue;
+        const double arc_m = (samples[k].t_s - t) * config.mission.cruise_speed_mps;
+        const geometry::Path rest = geometry::pathSuffix(path, arc_m);
+        auto routes = routesOnMap();
+        geometry::PathPlanner check(routes->field(), routes->area(), planningBounds(config), config.paths,
+                                    clearance(), config.mission.seed);
+        bool clear = true;
+        for (std::size_t j = 1; clear && j < rest.points_m.size(); ++j)
+          clear = check.segmentValid(rest.points_m[j - 1], rest.points_m[j]);
+        if (clear) {
+          watch = freeVoxelsNear(grid, rest, clearance());
+          continue;
+        }
+        // Blocked: stop here and plan the rest again on the map as it now is.
+        const geometry::Path done = geometry::pathPrefix(path, arc_m);
+        f.flown.points_m.insert(f.flown.points_m.end(), done.points_m.begin() + 1, done.points_m.end());
+        t = samples[k].t_s;
+        ++f.replans;
+        const geometry::PathResult pr = replan(done.points_m.back(), *routes);
+        if (!pr.reachable) {
+          f.completed = false;
+          f.reason = pr.reason;
+          path.points_m.clear();
+        } else {
+          path = pr.path;
+        }
+        rerouted = true;
+        break;
+      }
+      if (!rerouted) {
+        f.flown.points_m.insert(f.flown.points_m.end(), path.points_m.begin() + 1, path.points_m.end());
+        break;
+      }
     }
-    t_s += flightTimeS(path, config.mission);
-    distance_m += path.lengthM();
-    const Eigen::Vector3d d = path.finalDirection();
+    const Eigen::Vector3d d = f.flown.finalDirection();
     if (d.norm() > 0) direction = d;
-    position_m = path.points_m.back();
-  }
-
-  void addWaypoint(WaypointKind kind, const Eigen::Vector3d& p, double eta, double dist,
-                   double time_home, bool trigger) {
-    result.plan.waypoints.push_back(makeWaypoint(kind, p, axis_xy, pitch_rad, eta, dist, time_home,
-                                                 config.mission.time_limit_s, trigger));
-  }
-
-  // Appends the waypoints of `path` (interior vertices as transits) flown from time t0.
-  void addPathWaypoints(const geometry::Path& path, double t0, double d0,
-                        const geometry::PathPlanner& planner, const geometry::ClearanceField& field) {
-    double d = d0;
-    for (std::size_t i = 1; i + 1 < path.points_m.size(); ++i) {
-      d += (path.points_m[i] - path.points_m[i - 1]).norm();
-      const double eta = t0 + (d - d0) / config.mission.cruise_speed_mps;
-      addWaypoint(WaypointKind::Transit, path.points_m[i], eta, d,
-                  router(planner, field).returnFrom(path.points_m[i]).time_s, false);
-    }
+    position_m = f.flown.points_m.back();
+    return f;
   }
 
   // Scores all candidates in parallel: path, return guarantee, predicted gain, cost, utility.
-  void score(std::vector<Scored>& cands, const geometry::ClearanceField& field, bool time_cost_active) {
+  void score(std::vector<Scored>& cands, const MapRouter& routes, const Router::Return& back,
+             bool time_cost_active, const WeightRamp& ramp) {
     const int n = static_cast<int>(cands.size());
     const int workers = std::max(1, std::min(threads, n));
     std::atomic<int> next{0};
     auto work = [&] {
-      geometry::PathPlanner planner(field, area, planning_bounds, config.paths, clearance(),
-                                    config.mission.seed);
+      geometry::PathPlanner planner(routes.field(), routes.area(), planningBounds(config), config.paths,
+                                    clearance(), config.mission.seed);
+      const Router router(config, planner, routes.field());
       GainScratch scratch;
       std::vector<Pose> views;
       // Candidates are handed out one at a time (their paths differ in length); a candidate's
@@ -192,23 +264,31 @@ struct Explorer::Impl {
         Scored& c = cands[i];
         geometry::PathResult pr;
         if (c.is_home) {
-          Router::Return back = router(planner, field).returnFrom(position_m);
-          pr.reachable = true;
+          pr.reachable = back.planned;
           pr.path = back.path;
         } else {
-          pr = router(planner, field).pathTo(position_m, c.pose.position_m);
+          pr = router.pathTo(position_m, c.pose.position_m);
         }
         if (!pr.reachable) {
           c.reason = pr.reason.empty() ? "no path" : pr.reason;
+          c.no_path = true;
           continue;
         }
         c.path = pr.path;
         c.path_length_m = c.path.lengthM();
         c.max_turn_rad = c.path.maxDirectionChangeRad(direction);
-        c.return_time_s = c.is_home ? 0.0 : router(planner, field).returnFrom(c.pose.position_m).time_s;
+        if (!c.is_home) {
+          const Router::Return r = router.returnFrom(c.pose.position_m);
+          if (!r.planned) {  // MODEL 6: only a planned return counts
+            c.reason = "no return home can be planned from it: " + r.reason;
+            c.no_return = true;
+            continue;
+          }
+          c.return_time_s = r.time_s;
+        }
         const double arrival = t_s + c.path_length_m / config.mission.cruise_speed_mps +
-                               config.mission.hover_per_view_s;
-        if (config.mission.return_guarantee &&
+                               (c.is_home ? 0.0 : config.mission.hover_per_view_s);
+        if (!c.is_home && config.mission.return_guarantee &&
             arrival + c.return_time_s + config.mission.reserve_s > config.mission.time_limit_s) {
           c.reason = "home could not be reached in time from it";
           c.out_of_time = true;
@@ -225,7 +305,7 @@ struct Explorer::Impl {
         in.distance_to_start_m = c.is_home ? 0.0 : (p - home_m).norm();
         in.altitude_m = c.is_home ? 0.0 : p.z();
         in.t_s = t_s;
-        in.t_max_s = config.mission.time_limit_s;
+        in.ramp = ramp;
         in.time_cost_active = time_cost_active;
         c.cost = computeCost(config.cost, in);
         c.valid = true;
@@ -253,28 +333,49 @@ struct Explorer::Impl {
 
   // One decision from the current state: hull, candidates, paths, scores (nothing is flown).
   struct Decide {
-    std::unique_ptr<geometry::ClearanceField> field;
-    std::unique_ptr<geometry::PathPlanner> planner;
+    DecisionStatus status = DecisionStatus::Ok;
+    std::string message;
+    std::unique_ptr<MapRouter> routes;
     Router::Return back;
     double t_critical = 0;
     bool time_cost_active = false;
     std::vector<Scored> cands;
-    int sampled = 0, best = -1, reachable = 0, out_of_time = 0, frames = 0;
+    int sampled = 0, best = -1, reachable = 0, out_of_time = 0, no_path = 0, no_return = 0, frames = 0;
+    int others_valid = 0;  // valid candidates other than the start
     double best_gain = 0;
   };
   Decide decide() {
     const MissionOptions& mo = config.mission;
     Decide d;
-    d.field = std::make_unique<geometry::ClearanceField>(grid);
-    d.planner = std::make_unique<geometry::PathPlanner>(*d.field, area, planning_bounds, config.paths,
-                                                        clearance(), mo.seed);
-    d.back = router(*d.planner, *d.field).returnFrom(position_m);
-    d.t_critical = criticalTime(mo.time_limit_s, d.back.time_s, mo.reserve_s);
-    d.time_cost_active = mo.time_cost && t_s >= d.t_critical;
+    d.routes = routesOnMap();
+    const Eigen::Vector3i key = grid.keyOf(position_m);
+    if (grid.inside(key) && grid.state(grid.index(key.x(), key.y(), key.z())) == VoxelState::Occupied) {
+      d.status = DecisionStatus::InsideStructure;
+      d.message = "the vehicle's position " + formatValue(position_m) +
+                  " lies in an occupied voxel of the map (inside a structure)";
+      return d;
+    }
+    d.back = d.routes->returnFrom(position_m);
+    if (!d.back.planned) {
+      d.status = DecisionStatus::NoReturn;
+      d.message = "no return home can be planned from the vehicle's position on the current map: " +
+                  d.back.reason;
+      return d;
+    }
+    // MODEL 6: T(t) = 1 once t >= t_critical = t_max - t_return - t_reserve - t_lead, latched.
+    d.t_critical = criticalTime(mo.time_limit_s, d.back.time_s, mo.reserve_s, mo.leadS());
+    if (mo.time_cost && !latched && t_s >= d.t_critical) {
+      latched = true;
+      t_latched_s = t_s;
+    }
+    if (latched) d.t_critical = std::min(d.t_critical, t_latched_s);
+    d.time_cost_active = mo.time_cost && latched;
+    const WeightRamp ramp = weightRamp(config.cost, std::min(t_latched_s, d.t_critical), mo.time_limit_s,
+                                       mo.reserve_s);
     try {
       const geometry::Hull hull = geometry::buildHull(grid, config.hull);
-      const auto samples =
-          geometry::sampleCandidates(hull, *d.field, area, mo.box, config.candidates, config.camera, rng);
+      const auto samples = geometry::sampleCandidates(hull, d.routes->field(), d.routes->area(), mo.box,
+                                                      config.candidates, config.camera, rng);
       d.sampled = static_cast<int>(samples.size());
       for (const auto& sample : samples) {
         Scored c;
@@ -290,59 +391,59 @@ struct Explorer::Impl {
       h.pose = Pose{home_m, yawTowardsAxis(home_m, axis_xy), pitch_rad};
       d.cands.push_back(h);
     }
-    score(d.cands, *d.field, d.time_cost_active);
+    score(d.cands, *d.routes, d.back, d.time_cost_active, ramp);
     for (int i = 0; i < static_cast<int>(d.cands.size()); ++i) {
-      d.out_of_time += d.cands[i].out_of_time ? 1 : 0;
-      d.frames += d.cands[i].frames;
-      if (!d.cands[i].valid) continue;
+      const Scored& c = d.cands[i];
+      d.out_of_time += c.out_of_time ? 1 : 0;
+      d.no_path += c.no_path ? 1 : 0;
+      d.no_return += c.no_return ? 1 : 0;
+      d.frames += c.frames;
+      if (!c.valid) continue;
       ++d.reachable;
-      d.best_gain = std::max(d.best_gain, d.cands[i].gain);
-      if (d.best < 0 || d.cands[i].utility > d.cands[d.best].utility) d.best = i;
+      d.others_valid += c.is_home ? 0 : 1;
+      d.best_gain = std::max(d.best_gain, c.gain);
+      if (d.best < 0 || c.utility > d.cands[d.best].utility) d.best = i;
     }
     return d;
   }
 
-  void land(const geometry::Path& return_path, const geometry::PathPlanner& planner,
-            const geometry::ClearanceField& field) {
-    const double t0 = t_s, d0 = distance_m;
-    addPathWaypoints(return_path, t0, d0, planner, field);
-    fly(return_path);
-    addWaypoint(WaypointKind::Land, position_m, t_s, distance_m, 0.0, false);
-    result.landed = (position_m - home_m).norm() <= config.mission.landing_tolerance_m;
-    result.landing_time_s = t_s;
+  double timeHomeFrom(const MapRouter& routes, const Eigen::Vector3d& p) const {
+    return routes.returnFrom(p).time_s;
   }
 
   MissionResult run(const std::function<void(const Progress&)>& progress) {
     if (!sensor) throw PlanningError("this explorer has no sensor: it can only plan the next view");
     const MissionOptions& mo = config.mission;
     result = MissionResult{};
-    result.plan.home = config.home;
-    result.plan.start_m = home_m;
-    result.plan.time_limit_s = mo.time_limit_s;
-    result.plan.cruise_speed_mps = mo.cruise_speed_mps;
-    result.plan.max_altitude_m = mo.max_altitude_m;
-    result.plan.geofence_m = geofence_m;
-    if (geofence_m.size() < 3)
-      result.plan.geofence_m = {planning_bounds.min_m.head<2>(),
-                                {planning_bounds.max_m.x(), planning_bounds.min_m.y()},
-                                planning_bounds.max_m.head<2>(),
-                                {planning_bounds.min_m.x(), planning_bounds.max_m.y()}};
+    latched = false;
+    t_latched_s = std::numeric_limits<double>::infinity();
+    Timeline timeline(config, geofence_m);
+    t_s = 0;
+    position_m = home_m;
     result.trajectory.push_back({0.0, Pose{home_m, yawTowardsAxis(home_m, axis_xy), pitch_rad}});
     integrateAt(result.trajectory.back().pose, 0.0);
 
+    auto straight = [](const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+      geometry::Path p;
+      p.points_m = {from, to};
+      return p;
+    };
     bool has_takeoff_waypoint = false;
     if (mo.takeoff_altitude_m > 0) {  // an explicit climb before the first decision
-      geometry::Path climb{{home_m, home_m + Eigen::Vector3d(0, 0, mo.takeoff_altitude_m)}};
-      fly(climb);
-      addWaypoint(WaypointKind::Takeoff, position_m, t_s, distance_m, t_s, false);
+      const Eigen::Vector3d top = home_m + Eigen::Vector3d(0, 0, mo.takeoff_altitude_m);
+      fly(straight(home_m, top), 0.0, [](const Eigen::Vector3d&, const MapRouter&) {
+        return geometry::PathResult{};  // the climb is above the start, outside the map's reach
+      });
+      timeline.takeoffTo(top);
+      t_s = timeline.timeS();
       has_takeoff_waypoint = true;
     }
 
     MissionStatus status = MissionStatus::ViewBudget;
     std::string reason;
     bool landed_by_choice = false;
+    bool no_return = false;
     geometry::Path final_return;
-    std::unique_ptr<geometry::ClearanceField> last_field;
 
     while (true) {
       if (static_cast<int>(result.views.size()) >= mo.max_views) {
@@ -357,78 +458,72 @@ struct Explorer::Impl {
       }
       const auto wall0 = std::chrono::steady_clock::now();
       const double cpu0 = cpuSeconds();
-
       Decide d = decide();
-      auto& field = d.field;
-      geometry::PathPlanner& planner = *d.planner;
-      const double t_critical = d.t_critical;
-      const bool time_cost_active = d.time_cost_active;
-      if (time_cost_active) t_critical_first_s = std::min(t_critical_first_s, t_s);
-      std::vector<Scored>& cands = d.cands;
-      const int sampled = d.sampled, best = d.best, reachable = d.reachable, out_of_time = d.out_of_time,
-                frames = d.frames;
-      const double best_gain = d.best_gain;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const double cpu = cpuSeconds() - cpu0;
 
+      if (d.status != DecisionStatus::Ok) {
+        status = MissionStatus::NoReturn;
+        reason = d.message + "; the vehicle holds its position";
+        no_return = true;
+        break;
+      }
+      const int best = d.best;
       if (best < 0) {
-        status = mo.return_guarantee && sampled > 0 ? MissionStatus::ReturnedHome
-                                                    : MissionStatus::NoCandidates;
-        reason = sampled == 0 ? "no candidate viewpoint could be sampled on the hull"
-                 : status == MissionStatus::ReturnedHome
-                     ? "no candidate left from which home can be reached in time"
-                     : "no candidate is reachable";
-        last_field = std::move(field);
+        if (d.out_of_time > 0) {
+          status = MissionStatus::ReturnedHome;
+          result.return_trigger = ReturnTrigger::Guarantee;
+          reason = "no candidate could still be flown to and back home within the time limit (" +
+                   std::to_string(d.out_of_time) + " dropped by the return guarantee): returned home and landed";
+        } else {
+          status = MissionStatus::NoCandidates;
+          reason = d.sampled == 0 ? "no candidate viewpoint could be sampled on the hull"
+                                  : "no candidate is reachable by a clear path with a planned return home (" +
+                                        std::to_string(d.no_path) + " without a path, " +
+                                        std::to_string(d.no_return) + " without a return)";
+        }
         break;
       }
-      Scored& c = cands[best];
-      if (!gain_model->isBaseline() && best_gain <= 0) {
-        status = MissionStatus::Explored;
-        reason = "no candidate is expected to gain any information";
-        last_field = std::move(field);
-        break;
-      }
-      if (!gain_model->isBaseline() && c.utility <= 0 && !c.is_home &&
-          (mo.stop_on_nonpositive_utility || time_cost_active)) {
-        // Time is what ends the mission when T(t) is on or the guarantee dropped candidates.
-        const bool time_bound = time_cost_active || out_of_time > 0;
-        status = time_bound ? MissionStatus::ReturnedHome : MissionStatus::NoCandidates;
-        reason = time_bound ? "time is running out and no candidate in reach was worth its cost: "
-                              "returned home and landed"
-                            : "no candidate has a positive utility (gain below cost)";
-        last_field = std::move(field);
-        break;
-      }
+      Scored& c = d.cands[best];
       if (c.is_home) {
         status = MissionStatus::ReturnedHome;
-        reason = "after t_critical the start was the best candidate: returned home and landed";
+        result.return_trigger = d.others_valid > 0 ? ReturnTrigger::HomeCandidate : ReturnTrigger::Guarantee;
+        reason = d.others_valid > 0
+                     ? "after t_critical the start was the best candidate: returned home and landed"
+                     : "after t_critical no candidate other than the start could still be flown to and back "
+                       "within the time limit (" +
+                           std::to_string(d.out_of_time) + " dropped by the return guarantee): returned home and landed";
         final_return = c.path;
-        last_field = std::move(field);
         landed_by_choice = true;
         break;
       }
-
-      // Fly to the chosen view.
-      const double t0 = t_s, d0 = distance_m;
-      if (!has_takeoff_waypoint) {  // the vertical climb of the first leg
-        addWaypoint(WaypointKind::Takeoff, c.path.points_m.size() > 1 ? c.path.points_m[1] : position_m,
-                    t0, d0, 0.0, false);
-        Waypoint& w = result.plan.waypoints.back();
-        w.distance_m = d0 + (w.position_m - position_m).norm();
-        w.eta_s = t0 + (w.distance_m - d0) / mo.cruise_speed_mps;
-        w.time_home_s = w.eta_s - t0;
-        w.margin_s = mo.time_limit_s - (w.eta_s + w.time_home_s);
-        has_takeoff_waypoint = true;
-        geometry::Path rest;
-        rest.points_m.assign(c.path.points_m.begin() + 1, c.path.points_m.end());
-        addPathWaypoints(rest, w.eta_s, w.distance_m, planner, *field);
-      } else {
-        addPathWaypoints(c.path, t0, d0, planner, *field);
+      if (!gain_model->isBaseline() && d.best_gain <= 0) {
+        status = MissionStatus::Explored;
+        reason = "no candidate is expected to gain any information";
+        break;
       }
-      fly(c.path);
-      t_s += mo.hover_per_view_s;
-      addWaypoint(WaypointKind::View, position_m, t_s, distance_m, c.return_time_s, true);
-      result.plan.waypoints.back().after_critical = time_cost_active;
+      if (!gain_model->isBaseline() && c.utility <= 0 && mo.stop_on_nonpositive_utility) {
+        status = MissionStatus::NoCandidates;
+        reason = "no candidate has a positive utility (gain below cost)";
+        break;
+      }
+
+      // Fly to the chosen view; a leg blocked by what its frames reveal is planned again.
+      const Eigen::Vector3d target = c.pose.position_m;
+      const Flight f = fly(c.path, t_s, [&](const Eigen::Vector3d& from, const MapRouter& routes) {
+        return routes.pathTo(from, target);
+      });
+      result.leg_replans += f.replans;
+      const bool reached = f.completed && (position_m - target).norm() < 1e-6;
+      const double view_return_s = c.return_time_s;
+      timeline.fly(f.flown,
+                   [&](const Eigen::Vector3d& p) {
+                     return reached && (p - target).norm() < 1e-9 ? view_return_s : timeHomeFrom(*d.routes, p);
+                   },
+                   reached, !has_takeoff_waypoint);
+      has_takeoff_waypoint = true;
+      t_s = timeline.timeS();
+      if (!reached) continue;  // the view was not reached: decide again from here
 
       ViewRecord v;
       v.view = static_cast<int>(result.views.size()) + 1;
@@ -436,8 +531,8 @@ struct Explorer::Impl {
       v.mission_time_s = t_s;
       v.decision_wall_s = wall;
       v.decision_cpu_s = cpu;
-      v.path_length_m = distance_m;
-      v.leg_length_m = c.path_length_m;
+      v.path_length_m = timeline.distanceM();
+      v.leg_length_m = f.flown.lengthM();
       v.global_uncertainty = globalUncertainty(grid);
       v.explored_voxels = exploredVoxels(grid);
       if (truth.empty()) {
@@ -450,16 +545,15 @@ struct Explorer::Impl {
       v.gain = c.gain * (gain_model->isBaseline() ? 1.0 : config.gain.gain_scale);
       v.cost = c.cost.total;
       v.utility = c.utility;
-      v.t_critical_s = t_critical;
-      v.return_time_s = c.return_time_s;
-      v.margin_s = mo.time_limit_s - (t_s + c.return_time_s);
-      v.time_cost_active = time_cost_active;
-      v.candidates_sampled = sampled;
-      v.candidates_reachable = reachable;
-      v.predicted_frames = frames;
+      v.t_critical_s = d.t_critical;
+      v.return_time_s = view_return_s;
+      v.margin_s = mo.time_limit_s - (t_s + view_return_s);
+      v.time_cost_active = d.time_cost_active;
+      v.candidates_sampled = d.sampled;
+      v.candidates_reachable = d.reachable;
+      v.predicted_frames = d.frames;
       v.direction_change_deg = std::numeric_limits<double>::quiet_NaN();
       result.views.push_back(v);
-      last_field = std::move(field);
 
       if (progress) {
         Progress p;
@@ -487,19 +581,49 @@ struct Explorer::Impl {
       result.views[i].direction_change_deg = radToDeg(geometry::angleBetweenRad(here - prev, next - here));
     }
 
-    // Return home and land (the plan always ends on the ground at the start).
-    if (!last_field) last_field = std::make_unique<geometry::ClearanceField>(grid);
-    geometry::PathPlanner planner(*last_field, area, planning_bounds, config.paths, clearance(), mo.seed);
-    if (!landed_by_choice) final_return = router(planner, *last_field).returnFrom(position_m).path;
-    land(final_return, planner, *last_field);
-
+    // Return home and land on a return planned on the map as it is now; the return is planned
+    // again whenever its frames block the rest of it. Without a planned return nothing is flown.
+    if (!no_return && !landed_by_choice) {
+      const Router::Return back = routesOnMap()->returnFrom(position_m);
+      if (back.planned) {
+        final_return = back.path;
+      } else {
+        no_return = true;
+        reason += "; then no return home could be planned from " + formatValue(position_m) + ": " + back.reason;
+        status = MissionStatus::NoReturn;
+      }
+    }
+    if (!no_return) {
+      const Flight f = fly(final_return, t_s, [](const Eigen::Vector3d& from, const MapRouter& routes) {
+        const Router::Return r = routes.returnFrom(from);
+        geometry::PathResult pr;
+        pr.reachable = r.planned;
+        pr.path = r.path;
+        pr.reason = r.reason;
+        return pr;
+      });
+      result.leg_replans += f.replans;
+      result.return_replans = f.replans;
+      if (f.completed) {
+        timeline.land(f.flown);
+      } else {
+        timeline.fly(f.flown, [](const Eigen::Vector3d&) { return std::numeric_limits<double>::infinity(); },
+                     false, !has_takeoff_waypoint);
+        status = MissionStatus::NoReturn;
+        reason += "; on the way home new frames blocked the return and no other could be planned: " + f.reason;
+      }
+      t_s = timeline.timeS();
+    }
+    result.landed = !timeline.waypoints().empty() && timeline.waypoints().back().kind == WaypointKind::Land &&
+                    (position_m - home_m).norm() <= mo.landing_tolerance_m;
+    result.landing_time_s = result.landed ? t_s : std::numeric_limits<double>::quiet_NaN();
     result.status = status;
     result.reason = reason;
+    if (status != MissionStatus::ReturnedHome) result.return_trigger = ReturnTrigger::None;
     result.mission_time_s = t_s;
-    result.path_length_m = distance_m;
-    result.t_critical_s = std::isfinite(t_critical_first_s) ? t_critical_first_s : mo.time_limit_s;
-    result.plan.t_critical_s = result.t_critical_s;
-    for (auto& w : result.plan.waypoints) w.after_critical = w.eta_s >= result.t_critical_s;
+    result.path_length_m = timeline.distanceM();
+    result.t_critical_s = latched ? t_latched_s : mo.time_limit_s;
+    result.plan = timeline.finish(result.t_critical_s);
     return result;
   }
 };
@@ -518,23 +642,28 @@ MissionResult Explorer::run(const std::function<void(const Progress&)>& progress
 
 const VoxelGrid& Explorer::map() const { return impl_->grid; }
 
-void Explorer::setGeofence(std::vector<Eigen::Vector2d> polygon_m) {
-  impl_->geofence_m = polygon_m;
-  impl_->area.polygon_m = std::move(polygon_m);
-}
+void Explorer::setGeofence(std::vector<Eigen::Vector2d> polygon_m) { impl_->geofence_m = std::move(polygon_m); }
 
 Decision Explorer::decideNext(const VehicleState& state) {
   Impl& m = *impl_;
   m.position_m = state.position_m;
   m.direction = state.direction_of_motion;
   m.t_s = state.elapsed_s;
+  m.latched = state.time_cost_latched;
+  m.t_latched_s = std::numeric_limits<double>::infinity();
   const auto wall0 = std::chrono::steady_clock::now();
   Impl::Decide d = m.decide();
   Decision out;
+  out.status = d.status;
+  out.message = d.message;
   out.sampled = d.sampled;
   out.t_critical_s = d.t_critical;
   out.return_time_s = d.back.time_s;
+  out.return_path_m = d.back.path.points_m;
   out.time_cost_active = d.time_cost_active;
+  out.dropped_no_path = d.no_path;
+  out.dropped_no_return = d.no_return;
+  out.dropped_out_of_time = d.out_of_time;
   for (const Scored& c : d.cands) {
     if (!c.valid) continue;
     RankedCandidate r;

@@ -1,9 +1,12 @@
 #pragma once
 // The exploration mission (MODEL.md sections 6, 8, 10): vertical take-off, then for each
 // decision rebuild the hull, sample candidates, plan their paths, score them in parallel, fly
-// to argmax U while integrating the frames, and record. Ends on the view budget, after landing
-// at the start, when nothing is left to gain, when no candidate is worth flying to, or at the
-// time limit; the vehicle then flies home and lands.
+// to argmax U while integrating the frames, and record. Ends on the view budget, after choosing
+// the start (a candidate once T(t) is latched), when the return guarantee leaves nothing else,
+// when nothing is left to gain, when no candidate is worth flying to, or at the time limit; the
+// vehicle then flies the planned return home and lands. Every flown or exported segment is a
+// path checked against the clearance on the map of its time; a leg whose rest is blocked by what
+// new frames reveal is replanned in flight.
 
 #include <cstdint>
 #include <functional>
@@ -23,9 +26,16 @@
 
 namespace vantage::mission {
 
-enum class MissionStatus { Explored, ViewBudget, ReturnedHome, TimeLimit, NoCandidates };
-// "explored", "view_budget", "returned_home", "time_limit", "no_candidates".
+enum class MissionStatus { Explored, ViewBudget, ReturnedHome, TimeLimit, NoCandidates, NoReturn };
+// "explored", "view_budget", "returned_home", "time_limit", "no_candidates", "no_return" (no clear
+// return home could be planned from where the vehicle is: it hovers there, nothing more is flown).
 const char* statusName(MissionStatus status);
+
+// What sent the vehicle home: the utility chose the start after t_critical (`home_candidate`),
+// no other candidate could still be flown to and back within the time limit (`guarantee`), or
+// the mission ended otherwise (`none`).
+enum class ReturnTrigger { None, HomeCandidate, Guarantee };
+const char* returnTriggerName(ReturnTrigger trigger);
 
 // One chosen viewpoint: a row of metrics.csv.
 struct ViewRecord {
@@ -62,6 +72,9 @@ struct MissionResult {
   bool landed = false;
   double landing_time_s = 0;
   double t_critical_s = 0;            // first time T(t) became 1 (time_limit when never)
+  ReturnTrigger return_trigger = ReturnTrigger::None;
+  int leg_replans = 0;                // legs replanned in flight (new frames blocked their rest)
+  int return_replans = 0;             // of which on the final return
 };
 
 struct Progress {
@@ -76,6 +89,14 @@ struct VehicleState {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d direction_of_motion = Eigen::Vector3d::Zero();  // zero: none (hovering)
   double elapsed_s = 0;  // mission time so far
+  bool time_cost_latched = false;  // T(t) already engaged (a previous decision's time_cost_active)
+};
+
+// Whether a decision could be made from the state.
+enum class DecisionStatus {
+  Ok,
+  NoReturn,         // no clear return home can be planned from the vehicle's position
+  InsideStructure,  // the vehicle's position lies in an occupied voxel of the map
 };
 
 // One scored candidate of a decision, with its utility breakdown.
@@ -91,10 +112,14 @@ struct RankedCandidate {
 };
 
 struct Decision {
-  std::vector<RankedCandidate> ranked;   // the valid candidates, best utility first
+  DecisionStatus status = DecisionStatus::Ok;
+  std::string message;                   // why the status is not Ok, for the operator
+  std::vector<RankedCandidate> ranked;   // the valid candidates, best utility first (none unless Ok)
   int sampled = 0;                       // candidates on the hull
   double t_critical_s = 0, return_time_s = 0;  // from the vehicle's position now
+  std::vector<Eigen::Vector3d> return_path_m;  // the planned return from the vehicle (empty: none)
   bool time_cost_active = false;
+  int dropped_no_path = 0, dropped_no_return = 0, dropped_out_of_time = 0;
   double wall_s = 0;
 };
 

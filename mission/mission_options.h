@@ -22,11 +22,14 @@ struct MissionOptions {
   bool return_guarantee = true;           // MODEL 6 Decision: drop candidates that break t_max
   bool time_cost = true;                  // the time-dependent cost T(t)[...] of Eq. (17)
   bool stop_on_nonpositive_utility = false;  // true: end when no candidate's gain pays its cost
-  double reserve_s = 30.0;                // t_reserve in t_critical = t_max - t_return - t_reserve
+  double reserve_s = 30.0;                // t_reserve in t_critical = t_max - t_return - t_reserve - t_lead
+  double lead_fraction = 0.2;             // t_lead = lead_fraction * t_max (MODEL 6: Eq. 18's ramp share)
   double landing_tolerance_m = 1.0;       // land when this close to the start
   double min_altitude_m = 2.0;            // flight floor (take-off and landing excepted)
   double max_altitude_m = 120.0;          // flight ceiling
   std::uint64_t seed = 1;                 // makes every run repeatable
+
+  double leadS() const { return lead_fraction * time_limit_s; }
 
   void validate() const {
     box.validate("mission.box");
@@ -37,6 +40,8 @@ struct MissionOptions {
     requireNonNegative("mission.hover_per_view_s", hover_per_view_s);
     requireNonNegative("mission.takeoff_altitude_m", takeoff_altitude_m);
     requireNonNegative("mission.reserve_s", reserve_s);
+    if (!(lead_fraction >= 0.0 && lead_fraction < 1.0))
+      failOption("mission.lead_fraction", lead_fraction, "must be in [0, 1)");
     requirePositive("mission.landing_tolerance_m", landing_tolerance_m);
     requireNonNegative("mission.min_altitude_m", min_altitude_m);
     requirePositive("mission.max_altitude_m", max_altitude_m);
@@ -59,6 +64,8 @@ struct MissionOptions {
     v("stop_on_nonpositive_utility", stop_on_nonpositive_utility,
       "true: end the mission when no candidate has U > 0; false: fly to argmax U (paper Eq. 5)");
     v("reserve_s", reserve_s, "t_reserve kept on top of the return time");
+    v("lead_fraction", lead_fraction,
+      "t_lead = lead_fraction * time_limit_s: T(t) engages at t_max - t_return - t_reserve - t_lead");
     v("landing_tolerance_m", landing_tolerance_m, "land when this close to the start");
     v("min_altitude_m", min_altitude_m, "minimum flight altitude (take-off and landing excepted)");
     v("max_altitude_m", max_altitude_m, "maximum flight altitude");

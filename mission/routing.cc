@@ -1,7 +1,9 @@
 #include "mission/routing.h"
 
 #include <algorithm>
+#include <limits>
 
+#include "core/check.h"
 #include "mission/time_model.h"
 
 namespace vantage::mission {
@@ -40,22 +42,43 @@ geometry::PathResult Router::pathTo(const Eigen::Vector3d& from, const Eigen::Ve
 }
 
 Router::Return Router::returnFrom(const Eigen::Vector3d& p) const {
+  const MissionOptions& mo = config_.mission;
   Return r;
-  const Eigen::Vector3d top = aboveHome(config_.mission, p);
+  r.time_s = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d top = aboveHome(mo, p);
+  // The descent from above home to the ground, checked as the take-off climb is.
+  if ((top - mo.start_m).norm() > 1e-6 &&
+      !field_.segmentClear(mo.start_m + Eigen::Vector3d(0, 0, 1e-3), top, config_.candidates.clearance_m,
+                           planner_.checkStepM())) {
+    r.reason = "the descent to the start from " + formatValue(top) + " is blocked";
+    return r;
+  }
   if ((p - top).norm() < 1e-6) {
     r.path.points_m = {p};
   } else {
     geometry::PathResult pr = pathTo(p, top);
-    if (pr.reachable) {
-      r.path = pr.path;
-    } else {
-      r.path.points_m = {p, top};
-      r.planned = false;
+    if (!pr.reachable) {
+      r.reason = "no clear path from " + formatValue(p) + " to above the start " + formatValue(top) +
+                 (pr.reason.empty() ? "" : ": " + pr.reason);
+      return r;
     }
+    r.path = pr.path;
   }
-  r.path.points_m.push_back(config_.mission.start_m);  // the descent
-  r.time_s = flightTimeS(r.path, config_.mission);
+  r.path.points_m.push_back(mo.start_m);  // the descent
+  r.time_s = flightTimeS(r.path, mo);
+  r.planned = true;
   return r;
+}
+
+MapRouter::MapRouter(const Config& config, const std::vector<Eigen::Vector2d>& polygon_m,
+                     const VoxelGrid& map)
+    : config_(config) {
+  area_.polygon_m = polygon_m;
+  area_.min_altitude_m = config.mission.min_altitude_m;
+  area_.max_altitude_m = config.mission.max_altitude_m;
+  field_ = std::make_unique<geometry::ClearanceField>(map);
+  planner_ = std::make_unique<geometry::PathPlanner>(*field_, area_, planningBounds(config), config.paths,
+                                                     config.candidates.clearance_m, config.mission.seed);
 }
 
 }  // namespace vantage::mission

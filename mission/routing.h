@@ -3,9 +3,15 @@
 // (`vantage plan`'s survey, `vantage next`'s remaining mission): the planning bounds, the vertical
 // climb from the ground, and the return to above home followed by the descent.
 
+#include <memory>
+#include <string>
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "core/box.h"
+#include "core/flight_area.h"
+#include "core/voxel_grid.h"
 #include "geometry/clearance.h"
 #include "geometry/path.h"
 #include "geometry/path_planner.h"
@@ -31,10 +37,13 @@ class Router {
   // first climbs vertically to the target's height, and that climb must be clear.
   geometry::PathResult pathTo(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
 
+  // The return home (MODEL 6, hard guarantee): a clear path to above home, then the vertical
+  // descent, which must be clear too. Nothing stands in for a path that was not found.
   struct Return {
-    geometry::Path path;  // to above home, then home (the descent)
-    double time_s = 0;    // at cruise speed
-    bool planned = true;  // false: no path was found and the straight line stands in for it
+    bool planned = false;  // false: no clear return exists from p on this map (path empty)
+    geometry::Path path;   // to above home, then home (the descent)
+    double time_s = 0;     // at cruise speed, descent included; +infinity when not planned
+    std::string reason;    // why not planned
   };
   Return returnFrom(const Eigen::Vector3d& p) const;
 
@@ -42,6 +51,28 @@ class Router {
   const Config& config_;
   const geometry::PathPlanner& planner_;
   const geometry::ClearanceField& field_;
+};
+
+// A Router with its own clearance field and planner over one map (the flight area's polygon and
+// the configuration's altitude band): for plans built around a map without flying them.
+class MapRouter {
+ public:
+  MapRouter(const Config& config, const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map);
+
+  geometry::PathResult pathTo(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+    return router().pathTo(from, to);
+  }
+  Router::Return returnFrom(const Eigen::Vector3d& p) const { return router().returnFrom(p); }
+  Router router() const { return Router(config_, *planner_, *field_); }
+
+  const geometry::ClearanceField& field() const { return *field_; }
+  const FlightArea& area() const { return area_; }
+
+ private:
+  Config config_;
+  FlightArea area_;
+  std::unique_ptr<geometry::ClearanceField> field_;
+  std::unique_ptr<geometry::PathPlanner> planner_;
 };
 
 }  // namespace vantage::mission

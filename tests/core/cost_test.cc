@@ -15,7 +15,32 @@ TEST(DynamicWeight, PinsPaperEndPointsAndClamps) {
   EXPECT_DOUBLE_EQ(dynamicWeight(300, 4000, 1.5 * t_max, t_max), 4000);  // clamped above
 }
 
-TEST(CriticalTime, SubtractsReturnAndReserve) { EXPECT_DOUBLE_EQ(criticalTime(600, 120, 30), 450); }
+TEST(CriticalTime, SubtractsReturnReserveAndLead) {
+  EXPECT_DOUBLE_EQ(criticalTime(600, 120, 30), 450);
+  EXPECT_DOUBLE_EQ(criticalTime(600, 120, 30, 0.2 * 600), 330);  // MODEL 6: the lead
+}
+
+TEST(RampWeight, RemainingTimeRampsFromTheCriticalTimeToTheLatestLanding) {
+  CostOptions o;
+  ASSERT_EQ(o.weight_ramp, "remaining_time");
+  // T(t) latched at 330 s, t_max 600 s, reserve 30 s: w_min at 330 s, w_max at 570 s.
+  const WeightRamp r = weightRamp(o, 330.0, 600.0, 30.0);
+  EXPECT_DOUBLE_EQ(r.from_s, 330.0);
+  EXPECT_DOUBLE_EQ(r.to_s, 570.0);
+  EXPECT_DOUBLE_EQ(rampWeight(5000, 12000, 330.0, r.from_s, r.to_s), 5000);
+  EXPECT_DOUBLE_EQ(rampWeight(5000, 12000, 450.0, r.from_s, r.to_s), 8500);  // halfway
+  EXPECT_DOUBLE_EQ(rampWeight(5000, 12000, 570.0, r.from_s, r.to_s), 12000);
+  EXPECT_DOUBLE_EQ(rampWeight(5000, 12000, 600.0, r.from_s, r.to_s), 12000);  // clamped
+  // Eq. (18) as printed, for the paper's comparison: w_min at 0.8 t_max = 480 s.
+  o.weight_ramp = "time_limit";
+  const WeightRamp p = weightRamp(o, 330.0, 600.0, 30.0);
+  EXPECT_DOUBLE_EQ(p.from_s, 480.0);
+  EXPECT_DOUBLE_EQ(p.to_s, 600.0);
+  EXPECT_DOUBLE_EQ(rampWeight(5000, 12000, 450.0, p.from_s, p.to_s), 5000);
+  // A ramp of no length steps at its end.
+  EXPECT_DOUBLE_EQ(rampWeight(1, 2, 9.9, 10.0, 10.0), 1);
+  EXPECT_DOUBLE_EQ(rampWeight(1, 2, 10.0, 10.0, 10.0), 2);
+}
 
 TEST(ComputeCost, Eq17ByHand) {
   CostOptions o;
@@ -26,7 +51,8 @@ TEST(ComputeCost, Eq17ByHand) {
   in.distance_to_start_m = 3.0;
   in.altitude_m = 4.0;
   in.t_s = 540;
-  in.t_max_s = 600;  // 0.9 t_max: every dynamic weight halfway
+  o.weight_ramp = "time_limit";              // Eq. (18) as printed, on t_max = 600 s
+  in.ramp = weightRamp(o, 0.0, 600.0, 30.0);  // 0.9 t_max: every dynamic weight halfway
   in.time_cost_active = false;
   CostBreakdown c = computeCost(o, in);
   EXPECT_DOUBLE_EQ(c.distance, 2000);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/synthetic.h"
+#include "geometry/clearance.h"
 
 namespace vantage::mission {
 namespace {
@@ -145,9 +146,165 @@ TEST(Explorer, ShortTimeLimitReturnsHomeBeforeTheLimit) {
   SyntheticSensor sensor(building(), c.camera);
   const MissionResult r = Explorer(c, sensor, {}, 2).run();
   EXPECT_EQ(r.status, MissionStatus::ReturnedHome) << r.reason;
+  EXPECT_NE(r.return_trigger, ReturnTrigger::None);
+  EXPECT_TRUE(r.landed);
+  // The flown trajectory and the waypoints' geometry, not the planner's own figures: the
+  // trajectory ends on the ground at the start before the limit, at the landing's ETA; each
+  // waypoint's distance is the length of the polyline from the start through the waypoints
+  // before it, and its ETA that distance at cruise speed (no hover here).
+  ASSERT_GE(r.trajectory.size(), 2u);
+  EXPECT_LT((r.trajectory.back().pose.position_m - c.mission.start_m).norm(), 1e-9);
+  EXPECT_LE(r.trajectory.back().t_s, c.mission.time_limit_s);
+  EXPECT_NEAR(r.landing_time_s, r.trajectory.back().t_s, 1e-6);
+  EXPECT_NEAR(r.plan.waypoints.back().eta_s, r.trajectory.back().t_s, 1e-6);
+  Eigen::Vector3d at = c.mission.start_m;
+  double flown_m = 0;
+  for (const auto& w : r.plan.waypoints) {
+    flown_m += (w.position_m - at).norm();
+    at = w.position_m;
+    EXPECT_NEAR(w.distance_m, flown_m, 1e-6);
+    EXPECT_NEAR(w.eta_s, flown_m / c.mission.cruise_speed_mps, 1e-6);
+  }
+  // Every waypoint's margin is what is left after its ETA and its time home, and none is negative.
+  for (const auto& w : r.plan.waypoints) {
+    EXPECT_NEAR(w.margin_s, c.mission.time_limit_s - (w.eta_s + w.time_home_s), 1e-9);
+    EXPECT_GE(w.margin_s, -1e-6);
+  }
+}
+
+// T(t) latches at t_critical = t_max - t_return - t_reserve - t_lead (MODEL 6): the views after
+// it are scored with the time cost, and the mission ends by choosing the start or by the
+// guarantee, on the ground before the limit. Without the time cost the same run never latches.
+TEST(Explorer, TheTimeCostLatchesWithTheLeadAndTheStartEndsTheMission) {
+  Config c = smallConfig();
+  c.mission.max_views = 50;
+  c.mission.time_limit_s = 150;
+  c.mission.reserve_s = 5;
+  SyntheticSensor sensor(building(), c.camera);
+  const MissionResult r = Explorer(c, sensor, {}, 2).run();
+  ASSERT_EQ(r.status, MissionStatus::ReturnedHome) << r.reason;
+  EXPECT_LT(r.t_critical_s, c.mission.time_limit_s - c.mission.reserve_s - c.mission.leadS() + 1e-9);
   EXPECT_TRUE(r.landed);
   EXPECT_LE(r.landing_time_s, c.mission.time_limit_s);
-  for (const auto& w : r.plan.waypoints) EXPECT_GE(w.margin_s, -1e-6);
+  for (const auto& v : r.views) EXPECT_EQ(v.time_cost_active, v.mission_time_s > r.t_critical_s) << v.view;
+  EXPECT_NE(r.return_trigger, ReturnTrigger::None);
+
+  Config off = c;
+  off.mission.time_cost = false;
+  SyntheticSensor s2(building(), c.camera);
+  const MissionResult q = Explorer(off, s2, {}, 2).run();
+  EXPECT_DOUBLE_EQ(q.t_critical_s, c.mission.time_limit_s);
+  for (const auto& v : q.views) EXPECT_FALSE(v.time_cost_active);
+  EXPECT_EQ(q.return_trigger, ReturnTrigger::Guarantee) << q.reason;
+  EXPECT_GT(q.landing_time_s, r.landing_time_s);  // the lead is flown on
+}
+
+// A map built by hand: free everywhere, walls of occupied voxels around the start up to the
+// flight ceiling (a courtyard). Closed, no clear return exists and the decision says so; with one
+// wall removed the return leaves through the gap, every segment clear.
+TEST(Explorer, AWalledInStartHasNoReturnAndTheDecisionSaysSo) {
+  Config c = smallConfig();
+  c.mission.box = Box{Eigen::Vector3d(-7, -16, 0), Eigen::Vector3d(7, 6, 8)};
+  c.mission.start_m = Eigen::Vector3d(0, -11, 0);
+  c.mission.max_altitude_m = 7;  // the walls reach above the ceiling
+  auto courtyard = [&](bool closed) {
+    VoxelGrid map(c.mission.box, c.map);
+    for (std::int64_t i = 0; i < map.size(); ++i) map.setLogOdds(i, logit(c.map.clamp_min));
+    for (int z = 0; z < map.nz(); ++z)
+      for (int y = 0; y < map.ny(); ++y)
+        for (int x = 0; x < map.nx(); ++x) {
+          const Eigen::Vector3d p = map.center(map.index(x, y, z));
+          const bool ring = std::max(std::abs(p.x()), std::abs(p.y() + 11)) > 3.0 &&
+                            std::max(std::abs(p.x()), std::abs(p.y() + 11)) < 3.6;
+          const bool gap = !closed && p.y() < -11 - 3.0;  // the south wall left out
+          if (ring && !gap) map.setLogOdds(map.index(x, y, z), logit(c.map.clamp_max));
+        }
+    return map;
+  };
+  VehicleState state;
+  state.position_m = Eigen::Vector3d(0, 0, 5);  // north of the courtyard, in the open
+  state.elapsed_s = 10;
+  {
+    Explorer e(c, courtyard(true), 2);
+    const Decision d = e.decideNext(state);
+    EXPECT_EQ(d.status, DecisionStatus::NoReturn);
+    EXPECT_NE(d.message.find("no return home can be planned"), std::string::npos) << d.message;
+    EXPECT_TRUE(d.ranked.empty());
+    EXPECT_TRUE(d.return_path_m.empty());
+  }
+  {
+    const VoxelGrid map = courtyard(false);
+    const geometry::ClearanceField field(map);
+    Explorer e(c, map, 2);
+    const Decision d = e.decideNext(state);
+    ASSERT_EQ(d.status, DecisionStatus::Ok) << d.message;
+    ASSERT_GE(d.return_path_m.size(), 3u);
+    EXPECT_LT((d.return_path_m.back() - c.mission.start_m).norm(), 1e-9);
+    for (std::size_t i = 1; i < d.return_path_m.size(); ++i)
+      EXPECT_TRUE(field.segmentClear(d.return_path_m[i - 1], d.return_path_m[i], c.candidates.clearance_m, 0.05))
+          << i;
+    // The way out is the gap: some point of the return lies south of the courtyard's middle.
+    bool through_gap = false;
+    for (const auto& p : d.return_path_m) through_gap = through_gap || p.y() < -13.5;
+    EXPECT_TRUE(through_gap);
+    // A state inside a wall is refused as such.
+    VehicleState inside = state;
+    inside.position_m = Eigen::Vector3d(3.3, -11, 4);
+    EXPECT_EQ(e.decideNext(inside).status, DecisionStatus::InsideStructure);
+  }
+}
+
+// A sensor that looks where the vehicle flies (yaw along the motion, level) and shows a wall
+// only once `wall_on` is set: an obstacle the map could not know when the return was planned.
+class ForwardSensor : public SensorSource {
+ public:
+  ForwardSensor(SyntheticScene scene, Box wall, CameraOptions camera)
+      : scene_(std::move(scene)), wall_(wall), camera_(camera) {}
+  bool frameAt(const Pose& pose, double, DepthFrame& out) override {
+    Pose look = pose;
+    const Eigen::Vector3d d = pose.position_m - last_;
+    if (wall_on && d.head<2>().norm() > 1e-6) {
+      look.yaw_rad = std::atan2(d.y(), d.x());
+      look.pitch_rad = 0.0;
+    }
+    last_ = pose.position_m;
+    SyntheticScene s = scene_;
+    if (wall_on) s.solids.push_back(wall_);
+    out = renderDepthFrame(s, look, camera_, camera_.render_image_size_px);
+    return true;
+  }
+  bool wall_on = false;
+
+ private:
+  SyntheticScene scene_;
+  Box wall_;
+  CameraOptions camera_;
+  Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
+};
+
+TEST(Explorer, AWallRevealedOnTheWayHomeIsFlownAround) {
+  Config c = smallConfig();
+  c.mission.box = Box{Eigen::Vector3d(-9, -10, 0), Eigen::Vector3d(9, 9, 10)};
+  c.mission.start_m = Eigen::Vector3d(0, -15, 0);
+  c.mission.max_views = 2;
+  c.camera.render_image_size_px = 48;
+  c.camera.frame_rate_hz = 2.0;
+  // A wall across the whole box south of the building, inside the box: every return from the
+  // building's hull to the start meets it or leaves the box sideways or over the top.
+  const Box wall{Eigen::Vector3d(-9, -9.4, 0), Eigen::Vector3d(9, -8.9, 10)};
+  ForwardSensor sensor(building(), wall, c.camera);
+  Explorer e(c, sensor, {}, 2);
+  const MissionResult r = e.run([&](const Progress& p) { sensor.wall_on = p.view == c.mission.max_views; });
+  ASSERT_EQ(r.views.size(), 2u) << r.reason;
+  EXPECT_GE(r.return_replans, 1) << r.reason;
+  EXPECT_TRUE(r.landed) << statusName(r.status) << ": " << r.reason;
+  // From the moment the wall is there, the flight keeps the clearance from it.
+  const double t_wall = r.views.back().mission_time_s;
+  for (const auto& s : r.trajectory) {
+    if (s.t_s <= t_wall || s.pose.position_m.z() < c.mission.min_altitude_m) continue;
+    EXPECT_GE(distanceToBox(wall, s.pose.position_m), c.candidates.clearance_m - 1e-6)
+        << s.pose.position_m.transpose() << " at " << s.t_s << " s";
+  }
 }
 
 }  // namespace

@@ -1,0 +1,97 @@
+#include "mission/timeline.h"
+
+#include <algorithm>
+
+#include "core/camera.h"
+#include "core/cost.h"
+#include "mission/routing.h"
+
+namespace vantage::mission {
+
+Timeline::Timeline(const Config& config, const std::vector<Eigen::Vector2d>& geofence_m)
+    : mission_(config.mission),
+      axis_xy_(config.mission.box.center().head<2>()),
+      pitch_rad_(degToRad(config.camera.mount_pitch_deg)),
+      position_(config.mission.start_m) {
+  plan_.home = config.home;
+  plan_.start_m = config.mission.start_m;
+  plan_.time_limit_s = config.mission.time_limit_s;
+  plan_.cruise_speed_mps = config.mission.cruise_speed_mps;
+  plan_.max_altitude_m = config.mission.max_altitude_m;
+  if (geofence_m.size() >= 3) {
+    plan_.geofence_m = geofence_m;
+  } else {
+    const Box b = planningBounds(config);
+    plan_.geofence_m = {b.min_m.head<2>(),
+                        {b.max_m.x(), b.min_m.y()},
+                        b.max_m.head<2>(),
+                        {b.min_m.x(), b.max_m.y()}};
+  }
+}
+
+void Timeline::add(WaypointKind kind, const Eigen::Vector3d& p, double time_home_s, bool trigger) {
+  plan_.waypoints.push_back(
+      makeWaypoint(kind, p, axis_xy_, pitch_rad_, t_s_, d_m_, time_home_s, mission_.time_limit_s, trigger));
+}
+
+void Timeline::startInFlight(const Eigen::Vector3d& p, double t_s, double time_home_s) {
+  position_ = p;
+  t_s_ = t_s;
+  d_m_ = 0;
+  add(WaypointKind::Transit, p, time_home_s, false);
+}
+
+void Timeline::fly(const geometry::Path& path, const TimeHome& time_home, bool view_at_end, bool takeoff) {
+  const auto& pts = path.points_m;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const double leg = (pts[i] - pts[i - 1]).norm();
+    d_m_ += leg;
+    t_s_ += leg / mission_.cruise_speed_mps;
+    position_ = pts[i];
+    const bool last = i + 1 == pts.size();
+    WaypointKind kind = WaypointKind::Transit;
+    if (takeoff && i == 1 && !last) kind = WaypointKind::Takeoff;
+    if (last && view_at_end) {
+      kind = WaypointKind::View;
+      t_s_ += mission_.hover_per_view_s;
+    }
+    add(kind, pts[i], time_home(pts[i]), last && view_at_end);
+  }
+}
+
+void Timeline::takeoffTo(const Eigen::Vector3d& p) {
+  const double climb_m = (p - position_).norm();
+  d_m_ += climb_m;
+  t_s_ += climb_m / mission_.cruise_speed_mps;
+  position_ = p;
+  add(WaypointKind::Takeoff, p, (p - mission_.start_m).norm() / mission_.cruise_speed_mps, false);
+}
+
+void Timeline::land(const geometry::Path& return_path) {
+  const auto& pts = return_path.points_m;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const double leg = (pts[i] - pts[i - 1]).norm();
+    d_m_ += leg;
+    t_s_ += leg / mission_.cruise_speed_mps;
+    position_ = pts[i];
+    double rest_m = 0;  // the remaining return from this point
+    for (std::size_t k = i + 1; k < pts.size(); ++k) rest_m += (pts[k] - pts[k - 1]).norm();
+    const bool last = i + 1 == pts.size();
+    add(last ? WaypointKind::Land : WaypointKind::Transit, pts[i], rest_m / mission_.cruise_speed_mps, false);
+  }
+}
+
+double Timeline::criticalTimeFromWaypoints() const {
+  for (const auto& w : plan_.waypoints)
+    if (w.eta_s >= criticalTime(mission_.time_limit_s, w.time_home_s, mission_.reserve_s, mission_.leadS()))
+      return std::min(w.eta_s, mission_.time_limit_s);
+  return mission_.time_limit_s;
+}
+
+MissionPlan Timeline::finish(double t_critical_s) {
+  plan_.t_critical_s = t_critical_s;
+  for (auto& w : plan_.waypoints) w.after_critical = w.eta_s >= t_critical_s;
+  return plan_;
+}
+
+}  // namespace vantage::mission
