@@ -423,6 +423,39 @@ TEST(Replanning, RenderIntegrateNextEndToEnd) {
   EXPECT_TRUE(fs::exists(dir + "/rest/mission.plan"));
 }
 
+// A state from which no return can be planned, or inside the structure, gets no views: the
+// reply says why (status, reason) and next exits 4.
+TEST(NextCommand, AStateWithoutAReturnOrInsideTheStructureExitsFour) {
+  const std::string dir = tempDir("noreturn");
+  const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
+  renderHouse(dir + "/f1", "0,-14,5,90");
+  Outcome r = runVantage("integrate --map " + dir + "/map --mission " + mission + " " + dir + "/f1/depth.png");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // 9 km east: outside the planning bounds, so no path home can be planned from there.
+  writeFile(dir + "/far.json", R"({"position_m": [9000, -14, 5], "elapsed_s": 30})");
+  r = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir + "/far.json", false);
+  EXPECT_EQ(r.code, 4) << r.out;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("status"), "no_return");
+  EXPECT_NE(j.at("reason").get<std::string>().find("no return home can be planned"), std::string::npos) << j.dump();
+  EXPECT_TRUE(j.at("views").empty());
+  r = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir + "/far.json");
+  EXPECT_NE(errorLine(r.out).find("no return home can be planned"), std::string::npos) << r.out;
+  // The centre of an occupied (non-ground) voxel of the map: inside the house's wall.
+  const vantage::VoxelGrid map = vantage::io::loadMap(dir + "/map");
+  Eigen::Vector3d wall(NAN, NAN, NAN);
+  for (std::int64_t i = 0; i < map.size() && std::isnan(wall.x()); ++i)
+    if (map.state(i) == vantage::VoxelState::Occupied && !map.isGround(i) && map.center(i).z() > 2.0) wall = map.center(i);
+  ASSERT_FALSE(std::isnan(wall.x()));
+  writeFile(dir + "/inside.json", "{\"position_m\": [" + std::to_string(wall.x()) + ", " +
+                                      std::to_string(wall.y()) + ", " + std::to_string(wall.z()) +
+                                      "], \"elapsed_s\": 30}");
+  r = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir + "/inside.json", false);
+  EXPECT_EQ(r.code, 4) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("status"), "inside_structure");
+}
+
 // The same returns as a PLY of world points and as a PCD in the sensor frame with its VIEWPOINT
 // give the same map. The ground returns are left out of both: they lie at z = 0 within float
 // noise, and re-expressing them relative to the sensor flips that noise's sign for some of them,

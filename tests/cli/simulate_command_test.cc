@@ -116,6 +116,54 @@ TEST(SimulateCommand, ShortTimeLimitReturnsHomeBeforeTheLimit) {
   EXPECT_LE(s.at("landing_time_s").get<double>(), 90.0);
 }
 
+// The time-shaped return (MODEL 6): T(t) latches at t_critical = t_max - t_return - t_reserve -
+// t_lead while candidates remain, the start is then chosen as a candidate, and the vehicle lands
+// before the limit. Without the time cost the same run never latches: the guarantee ends it.
+TEST(SimulateCommand, TheTimeCostEngagesAndTheStartIsChosen) {
+  const double limit_s = 240, reserve_s = 30, lead_s = 0.2 * 240;
+  const std::string on = testing::TempDir() + "/sim_tc_on", off = testing::TempDir() + "/sim_tc_off";
+  Outcome r = runVantage("simulate " + kSmall + " --views 40 --time-limit 240 --out " + on);
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = runVantage("simulate " + kSmall + " --views 40 --time-limit 240 --no-time-cost --out " + off);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto summary = [](const std::string& dir) {
+    std::ifstream in(dir + "/summary.json");
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json a = summary(on), b = summary(off);
+  EXPECT_EQ(a.at("status"), "returned_home") << a.dump();
+  EXPECT_EQ(a.at("return_trigger"), "home_candidate") << a.dump();
+  EXPECT_TRUE(a.at("landed").get<bool>());
+  EXPECT_LE(a.at("landing_time_s").get<double>(), limit_s);
+  const double t_critical = a.at("t_critical_s").get<double>();
+  EXPECT_LE(t_critical, limit_s - reserve_s - lead_s);  // t_return > 0
+  // t_critical is a decision time: the time of a view, or the start of the mission.
+  const auto m = csv(on + "/metrics.csv");
+  bool at_a_view = false;
+  for (std::size_t i = 1; i < m.size(); ++i) at_a_view = at_a_view || std::abs(num(m[i][1]) - t_critical) < 1e-3;
+  EXPECT_TRUE(at_a_view) << t_critical;
+  // The landing comes after the return from there: at least the distance to the start at 1 m/s.
+  EXPECT_GT(a.at("landing_time_s").get<double>(), t_critical);
+
+  EXPECT_EQ(b.at("return_trigger"), "guarantee") << b.dump();
+  EXPECT_DOUBLE_EQ(b.at("t_critical_s").get<double>(), limit_s);
+  EXPECT_EQ(b.at("time_cost_views").get<int>(), 0);
+  EXPECT_TRUE(b.at("landed").get<bool>());
+  EXPECT_NE(a.at("views").get<int>(), b.at("views").get<int>());
+}
+
+// A start inside a closed structure (a 10 m cube, start at its centre) is a configuration
+// error, found before anything is written.
+TEST(SimulateCommand, AStartInsideAClosedStructureIsRefused) {
+  const std::string dir = testing::TempDir() + "/sim_inside";
+  const Outcome r = runVantage("simulate --scene " + std::string(VANTAGE_TEST_DATA_DIR) +
+                               "/unit_cube.ply --mesh-scale 10 --start 0,0 -q --out " + dir);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("inside (or under) a closed structure"), std::string::npos) << r.out;
+  std::ifstream probe(dir + "/run.yaml");
+  EXPECT_FALSE(probe.good());
+}
+
 TEST(SimulateCommand, BadSceneAndBadFlags) {
   EXPECT_EQ(runVantage("simulate --scene no_such_scene --out /tmp/x").code, 3);
   EXPECT_EQ(runVantage("simulate --scene gz_house_1 --time-limit -5 --out /tmp/x").code, 2);
