@@ -70,7 +70,7 @@ std::vector<MissionItem> missionItems(const mission::MissionPlan& plan, Firmware
       }
     }
   }
-  if (!ends_with_land)
+  if (!ends_with_land && plan.return_planned)  // no RTL where no return was planned: it holds there
     items.push_back(doItem(kMavCmdNavReturnToLaunch, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, -1));
   return items;
 }

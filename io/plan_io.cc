@@ -97,6 +97,7 @@ std::string planJsonText(const mission::MissionPlan& plan) {
                      {"t_critical_s", plan.t_critical_s},
                      {"geofence_m", fence},
                      {"max_altitude_m", plan.max_altitude_m},
+                     {"return_planned", plan.return_planned},
                      {"waypoints", waypoints}};
   return root.dump(2) + "\n";
 }
@@ -124,6 +125,8 @@ mission::MissionPlan parsePlanJson(const std::string& text, const std::string& o
   plan.cruise_speed_mps = r.number(root, "cruise_speed_mps", "");
   plan.t_critical_s = r.number(root, "t_critical_s", "");
   plan.max_altitude_m = r.number(root, "max_altitude_m", "");
+  // Written since 2026-12-17; older plans always ended with a return.
+  plan.return_planned = root.contains("return_planned") ? r.boolean(root, "return_planned", "") : true;
   const json& fence = r.member(root, "geofence_m", "");
   if (!fence.is_array()) r.fail("geofence_m", "must be an array of [x, y] pairs");
   for (std::size_t i = 0; i < fence.size(); ++i)

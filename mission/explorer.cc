@@ -623,7 +623,7 @@ struct Explorer::Impl {
     result.mission_time_s = t_s;
     result.path_length_m = timeline.distanceM();
     result.t_critical_s = latched ? t_latched_s : mo.time_limit_s;
-    result.plan = timeline.finish(result.t_critical_s);
+    result.plan = timeline.finish(result.t_critical_s, result.landed);
     return result;
   }
 };

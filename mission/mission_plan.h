@@ -54,6 +54,9 @@ struct MissionPlan {
   std::vector<Eigen::Vector2d> geofence_m;  // local polygon; empty = the box's footprint
   double max_altitude_m = 120.0;
   std::vector<Waypoint> waypoints;  // take-off first, land last
+  // false: no clear return home could be planned from the last waypoint (status no_return): the
+  // plan ends there and exporters add no return-to-launch (an unchecked straight line).
+  bool return_planned = true;
 };
 
 }  // namespace vantage::mission

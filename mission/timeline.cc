@@ -88,8 +88,9 @@ double Timeline::criticalTimeFromWaypoints() const {
   return mission_.time_limit_s;
 }
 
-MissionPlan Timeline::finish(double t_critical_s) {
+MissionPlan Timeline::finish(double t_critical_s, bool return_planned) {
   plan_.t_critical_s = t_critical_s;
+  plan_.return_planned = return_planned;
   for (auto& w : plan_.waypoints) w.after_critical = w.eta_s >= t_critical_s;
   return plan_;
 }

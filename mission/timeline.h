@@ -42,8 +42,9 @@ class Timeline {
   // The first waypoint ETA at which t_critical = t_max - time home - t_reserve - t_lead
   // (core/cost.h) is reached; time_limit when none: the survey's t_critical.
   double criticalTimeFromWaypoints() const;
-  // The plan with `t_critical_s` and each waypoint's after_critical flag.
-  MissionPlan finish(double t_critical_s);
+  // The plan with `t_critical_s` and each waypoint's after_critical flag; `return_planned` false
+  // for a plan that ends in the air because no return could be planned.
+  MissionPlan finish(double t_critical_s, bool return_planned = true);
 
   const Eigen::Vector3d& position() const { return position_; }
   double timeS() const { return t_s_; }

@@ -138,6 +138,12 @@ TEST(ExportQgc, ReturnToLaunchWhenThePlanDoesNotLand) {
   EXPECT_EQ(j["mission"]["items"].back()["command"], 20);
   EXPECT_EQ(j["mission"]["items"].back()["frame"], 2);
   EXPECT_TRUE(j["geoFence"]["polygons"].empty());
+  // Where no return could be planned (status no_return) nothing unchecked is added: the mission
+  // ends at its last waypoint, where the autopilot holds.
+  plan.return_planned = false;
+  const json k = json::parse(qgcPlanText(plan, Firmware::Px4));
+  EXPECT_EQ(k["mission"]["items"].size() + 1, j["mission"]["items"].size());
+  EXPECT_NE(k["mission"]["items"].back()["command"], 20);
 }
 
 TEST(ExportQgc, RejectsNonFiniteWaypoints) {

@@ -25,6 +25,7 @@ TEST(PlanIo, SaveLoadIsExact) {
   EXPECT_EQ(back.start_m, plan.start_m);
   EXPECT_EQ(back.time_limit_s, plan.time_limit_s);
   EXPECT_EQ(back.t_critical_s, plan.t_critical_s);
+  EXPECT_TRUE(back.return_planned);
   ASSERT_EQ(back.geofence_m.size(), plan.geofence_m.size());
   EXPECT_EQ(back.geofence_m[2], plan.geofence_m[2]);
   ASSERT_EQ(back.waypoints.size(), plan.waypoints.size());
@@ -45,6 +46,15 @@ TEST(PlanIo, SaveLoadIsExact) {
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+}
+
+TEST(PlanIo, AReturnThatWasNotPlannedSurvivesTheRoundTrip) {
+  mission::MissionPlan plan = test::squarePlan();
+  plan.waypoints.pop_back();
+  plan.return_planned = false;
+  const std::string dir = test::tempDir("plan_noreturn") + "/out";
+  savePlan(plan, dir);
+  EXPECT_FALSE(loadPlan(dir).return_planned);
 }
 
 TEST(PlanIo, MalformedPlansNameFileAndField) {
