@@ -55,8 +55,11 @@ TEST(Survey, RunsOnTheMissionTimeline) {
   expectTimeline(plan, c);
   // A view's time home is the planned return from it on the map of the survey (all unknown).
   const MapRouter router(c, {}, VoxelGrid(c.mission.box, c.map));
-  for (const Waypoint& w : plan.waypoints)
-    if (w.kind == WaypointKind::View) EXPECT_NEAR(w.time_home_s, router.returnFrom(w.position_m).time_s, 1e-9);
+  for (const Waypoint& w : plan.waypoints) {
+    if (w.kind == WaypointKind::View) {
+      EXPECT_NEAR(w.time_home_s, router.returnFrom(w.position_m).time_s, 1e-9);
+    }
+  }
 }
 
 TEST(Survey, AShortLimitCutsTheSurveyForTheReturn) {
