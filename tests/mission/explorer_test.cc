@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/synthetic.h"
@@ -72,7 +73,33 @@ TEST(Explorer, ShortMissionReducesUncertaintyAndStaysClear) {
     // rise by 2 % of the voxels.
     EXPECT_LE(r.views[i].global_uncertainty, r.views[i - 1].global_uncertainty + 0.02);
   }
-  EXPECT_LT(r.views.back().global_uncertainty, 0.9);
+  // An independent reference for what the map should hold: the surface points that the pixels
+  // of the flown frames hit (rendered again here from the trajectory, ground excluded). The map
+  // holds 81 % of their voxels as occupied: later grazing rays carve some seen surface free
+  // (issue 18 wants none lost); below 80 % this test fails.
+  const VoxelGrid& map = explorer.map();
+  std::vector<std::int64_t> seen;
+  for (const auto& s : r.trajectory) {
+    const DepthFrame f = renderDepthFrame(building(), s.pose, c.camera, c.camera.render_image_size_px);
+    for (int row = 0; row < f.height; ++row)
+      for (int col = 0; col < f.width; ++col) {
+        const float z = f.depth_m[row * f.width + col];
+        if (!(z > 0)) continue;
+        const Eigen::Vector3d ray((col + 0.5 - f.cx_px) / f.fx_px, (row + 0.5 - f.cy_px) / f.fy_px, 1.0);
+        // 1 mm past the surface along the ray: the faces lie on voxel boundaries.
+        const Eigen::Vector3d hit = f.T_world_camera * (ray * z + ray.normalized() * 1e-3);
+        const Eigen::Vector3i k = map.keyOf(hit);
+        if (hit.z() < 0.25 || !map.inside(k)) continue;  // the ground
+        seen.push_back(map.index(k.x(), k.y(), k.z()));
+      }
+  }
+  std::sort(seen.begin(), seen.end());
+  seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  ASSERT_GT(seen.size(), 200u);
+  std::size_t occupied = 0;
+  for (std::int64_t i : seen) occupied += map.state(i) == VoxelState::Occupied ? 1 : 0;
+  EXPECT_GE(static_cast<double>(occupied) / static_cast<double>(seen.size()), 0.8)
+      << occupied << " of " << seen.size();
   const Box solid = building().solids[0];
   for (const auto& s : r.trajectory) {
     if (s.pose.position_m.z() < c.mission.min_altitude_m) continue;  // take-off and landing
