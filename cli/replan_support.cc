@@ -275,15 +275,6 @@ nlohmann::json candidateJson(const mission::RankedCandidate& c) {
 
 }  // namespace
 
-const char* decisionStatusName(mission::DecisionStatus status) {
-  switch (status) {
-    case mission::DecisionStatus::Ok: return "ok";
-    case mission::DecisionStatus::NoReturn: return "no_return";
-    case mission::DecisionStatus::InsideStructure: return "inside_structure";
-  }
-  return "unknown";
-}
-
 nlohmann::json decideJson(const mission::Config& config,
                           const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
                           const mission::VehicleState& state, int count,
@@ -305,7 +296,7 @@ nlohmann::json decideJson(const mission::Config& config,
     views.push_back(candidateJson(c));
   }
   nlohmann::json j;
-  j["status"] = decisionStatusName(d.status);
+  j["status"] = mission::decisionStatusName(d.status);
   if (d.status != mission::DecisionStatus::Ok) {
     j["reason"] = d.message;
   } else if (views.empty()) {

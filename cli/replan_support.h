@@ -76,9 +76,6 @@ mission::VehicleState parseState(const nlohmann::json& j, const std::string& ori
 // The configuration `setup` adapted to `map` (box and map options are the map's).
 mission::Config configForMap(const MissionSetup& setup, const VoxelGrid& map);
 
-// "ok", "no_return", "inside_structure": the decision's "status" in JSON replies.
-const char* decisionStatusName(mission::DecisionStatus status);
-
 // Decides from `state` and returns the JSON reply of `vantage next` (top `count` views, the
 // candidates outside the flight area polygon dropped). `chosen` receives those views;
 // `threads`: scoring threads (0 = all cores).

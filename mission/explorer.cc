@@ -40,6 +40,15 @@ const char* statusName(MissionStatus status) {
   return "unknown";
 }
 
+const char* decisionStatusName(DecisionStatus status) {
+  switch (status) {
+    case DecisionStatus::Ok: return "ok";
+    case DecisionStatus::NoReturn: return "no_return";
+    case DecisionStatus::InsideStructure: return "inside_structure";
+  }
+  return "unknown";
+}
+
 const char* returnTriggerName(ReturnTrigger trigger) {
   switch (trigger) {
     case ReturnTrigger::None: return "none";
@@ -210,12 +219,7 @@ struct Explorer::Impl {
         const double arc_m = (samples[k].t_s - t) * config.mission.cruise_speed_mps;
         const geometry::Path rest = geometry::pathSuffix(path, arc_m);
         auto routes = routesOnMap();
-        geometry::PathPlanner check(routes->field(), routes->area(), planningBounds(config), config.paths,
-                                    clearance(), config.mission.seed);
-        bool clear = true;
-        for (std::size_t j = 1; clear && j < rest.points_m.size(); ++j)
-          clear = check.segmentValid(rest.points_m[j - 1], rest.points_m[j]);
-        if (clear) {
+        if (routes->pathValid(rest)) {
           watch = freeVoxelsNear(grid, rest, clearance());
           continue;
         }
@@ -253,8 +257,7 @@ struct Explorer::Impl {
     const int workers = std::max(1, std::min(threads, n));
     std::atomic<int> next{0};
     auto work = [&] {
-      geometry::PathPlanner planner(routes.field(), routes.area(), planningBounds(config), config.paths,
-                                    clearance(), config.mission.seed);
+      const geometry::PathPlanner planner = routes.newPlanner();
       const Router router(config, planner, routes.field());
       GainScratch scratch;
       std::vector<Pose> views;
@@ -368,10 +371,9 @@ struct Explorer::Impl {
       latched = true;
       t_latched_s = t_s;
     }
-    if (latched) d.t_critical = std::min(d.t_critical, t_latched_s);
+    if (latched) d.t_critical = std::min(d.t_critical, t_latched_s);  // the ramp starts there
     d.time_cost_active = mo.time_cost && latched;
-    const WeightRamp ramp = weightRamp(config.cost, std::min(t_latched_s, d.t_critical), mo.time_limit_s,
-                                       mo.reserve_s);
+    const WeightRamp ramp = weightRamp(config.cost, d.t_critical, mo.time_limit_s, mo.reserve_s);
     try {
       const geometry::Hull hull = geometry::buildHull(grid, config.hull);
       const auto samples = geometry::sampleCandidates(hull, d.routes->field(), d.routes->area(), mo.box,
@@ -405,10 +407,6 @@ struct Explorer::Impl {
       if (d.best < 0 || c.utility > d.cands[d.best].utility) d.best = i;
     }
     return d;
-  }
-
-  double timeHomeFrom(const MapRouter& routes, const Eigen::Vector3d& p) const {
-    return routes.returnFrom(p).time_s;
   }
 
   MissionResult run(const std::function<void(const Progress&)>& progress) {
@@ -518,7 +516,7 @@ struct Explorer::Impl {
       const double view_return_s = c.return_time_s;
       timeline.fly(f.flown,
                    [&](const Eigen::Vector3d& p) {
-                     return reached && (p - target).norm() < 1e-9 ? view_return_s : timeHomeFrom(*d.routes, p);
+                     return reached && (p - target).norm() < 1e-9 ? view_return_s : d.routes->returnFrom(p).time_s;
                    },
                    reached, !has_takeoff_waypoint);
       has_takeoff_waypoint = true;

@@ -98,6 +98,8 @@ enum class DecisionStatus {
   NoReturn,         // no clear return home can be planned from the vehicle's position
   InsideStructure,  // the vehicle's position lies in an occupied voxel of the map
 };
+// "ok", "no_return", "inside_structure": the decision's "status" in JSON replies.
+const char* decisionStatusName(DecisionStatus status);
 
 // One scored candidate of a decision, with its utility breakdown.
 struct RankedCandidate {

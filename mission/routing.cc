@@ -70,6 +70,17 @@ Router::Return Router::returnFrom(const Eigen::Vector3d& p) const {
   return r;
 }
 
+geometry::PathPlanner MapRouter::newPlanner() const {
+  return geometry::PathPlanner(*field_, area_, planningBounds(config_), config_.paths, config_.candidates.clearance_m,
+                               config_.mission.seed);
+}
+
+bool MapRouter::pathValid(const geometry::Path& path) const {
+  for (std::size_t j = 1; j < path.points_m.size(); ++j)
+    if (!planner_->segmentValid(path.points_m[j - 1], path.points_m[j])) return false;
+  return true;
+}
+
 MapRouter::MapRouter(const Config& config, const std::vector<Eigen::Vector2d>& polygon_m,
                      const VoxelGrid& map)
     : config_(config) {
@@ -77,8 +88,7 @@ MapRouter::MapRouter(const Config& config, const std::vector<Eigen::Vector2d>& p
   area_.min_altitude_m = config.mission.min_altitude_m;
   area_.max_altitude_m = config.mission.max_altitude_m;
   field_ = std::make_unique<geometry::ClearanceField>(map);
-  planner_ = std::make_unique<geometry::PathPlanner>(*field_, area_, planningBounds(config), config.paths,
-                                                     config.candidates.clearance_m, config.mission.seed);
+  planner_ = std::make_unique<geometry::PathPlanner>(newPlanner());
 }
 
 }  // namespace vantage::mission

@@ -64,6 +64,10 @@ class MapRouter {
   }
   Router::Return returnFrom(const Eigen::Vector3d& p) const { return router().returnFrom(p); }
   Router router() const { return Router(config_, *planner_, *field_); }
+  // A planner of its own on the same field, area and bounds (one per scoring thread).
+  geometry::PathPlanner newPlanner() const;
+  // Every segment of `path` keeps the clearance and stays in the flight area on this map.
+  bool pathValid(const geometry::Path& path) const;
 
   const geometry::ClearanceField& field() const { return *field_; }
   const FlightArea& area() const { return area_; }

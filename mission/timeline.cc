@@ -41,13 +41,17 @@ void Timeline::startInFlight(const Eigen::Vector3d& p, double t_s, double time_h
   add(WaypointKind::Transit, p, time_home_s, false);
 }
 
+void Timeline::moveTo(const Eigen::Vector3d& p) {
+  const double leg_m = (p - position_).norm();
+  d_m_ += leg_m;
+  t_s_ += leg_m / mission_.cruise_speed_mps;
+  position_ = p;
+}
+
 void Timeline::fly(const geometry::Path& path, const TimeHome& time_home, bool view_at_end, bool takeoff) {
   const auto& pts = path.points_m;
   for (std::size_t i = 1; i < pts.size(); ++i) {
-    const double leg = (pts[i] - pts[i - 1]).norm();
-    d_m_ += leg;
-    t_s_ += leg / mission_.cruise_speed_mps;
-    position_ = pts[i];
+    moveTo(pts[i]);
     const bool last = i + 1 == pts.size();
     WaypointKind kind = WaypointKind::Transit;
     if (takeoff && i == 1 && !last) kind = WaypointKind::Takeoff;
@@ -60,24 +64,19 @@ void Timeline::fly(const geometry::Path& path, const TimeHome& time_home, bool v
 }
 
 void Timeline::takeoffTo(const Eigen::Vector3d& p) {
-  const double climb_m = (p - position_).norm();
-  d_m_ += climb_m;
-  t_s_ += climb_m / mission_.cruise_speed_mps;
-  position_ = p;
+  moveTo(p);
   add(WaypointKind::Takeoff, p, (p - mission_.start_m).norm() / mission_.cruise_speed_mps, false);
 }
 
 void Timeline::land(const geometry::Path& return_path) {
   const auto& pts = return_path.points_m;
+  double rest_m = return_path.lengthM();  // the remaining return from the current point
   for (std::size_t i = 1; i < pts.size(); ++i) {
-    const double leg = (pts[i] - pts[i - 1]).norm();
-    d_m_ += leg;
-    t_s_ += leg / mission_.cruise_speed_mps;
-    position_ = pts[i];
-    double rest_m = 0;  // the remaining return from this point
-    for (std::size_t k = i + 1; k < pts.size(); ++k) rest_m += (pts[k] - pts[k - 1]).norm();
+    rest_m -= (pts[i] - pts[i - 1]).norm();
+    moveTo(pts[i]);
     const bool last = i + 1 == pts.size();
-    add(last ? WaypointKind::Land : WaypointKind::Transit, pts[i], rest_m / mission_.cruise_speed_mps, false);
+    add(last ? WaypointKind::Land : WaypointKind::Transit, pts[i],
+        last ? 0.0 : std::max(0.0, rest_m) / mission_.cruise_speed_mps, false);
   }
 }
 

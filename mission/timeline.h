@@ -36,8 +36,6 @@ class Timeline {
   // Appends the return leg (first point = the current position, last = home on the ground):
   // transits with the remaining return as their time home, then the landing.
   void land(const geometry::Path& return_path);
-  // Adds time without moving (the hover at a view).
-  void hover(double seconds) { t_s_ += seconds; }
 
   // The first waypoint ETA at which t_critical = t_max - time home - t_reserve - t_lead
   // (core/cost.h) is reached; time_limit when none: the survey's t_critical.
@@ -52,6 +50,7 @@ class Timeline {
   const std::vector<Waypoint>& waypoints() const { return plan_.waypoints; }
 
  private:
+  void moveTo(const Eigen::Vector3d& p);  // the clock advances by the leg at cruise speed
   void add(WaypointKind kind, const Eigen::Vector3d& p, double time_home_s, bool trigger);
 
   const MissionOptions mission_;

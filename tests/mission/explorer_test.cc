@@ -165,11 +165,17 @@ TEST(Explorer, AnAllFreeMapHasNoCandidatesOnAnyThreadCount) {
   }
 }
 
-TEST(Explorer, ShortTimeLimitReturnsHomeBeforeTheLimit) {
+// The small scene with a view budget that never binds: time ends the mission.
+Config timeLimited(double limit_s) {
   Config c = smallConfig();
   c.mission.max_views = 50;
-  c.mission.time_limit_s = 80;
+  c.mission.time_limit_s = limit_s;
   c.mission.reserve_s = 5;
+  return c;
+}
+
+TEST(Explorer, ShortTimeLimitReturnsHomeBeforeTheLimit) {
+  const Config c = timeLimited(80);
   SyntheticSensor sensor(building(), c.camera);
   const MissionResult r = Explorer(c, sensor, {}, 2).run();
   EXPECT_EQ(r.status, MissionStatus::ReturnedHome) << r.reason;
@@ -203,10 +209,7 @@ TEST(Explorer, ShortTimeLimitReturnsHomeBeforeTheLimit) {
 // it are scored with the time cost, and the mission ends by choosing the start or by the
 // guarantee, on the ground before the limit. Without the time cost the same run never latches.
 TEST(Explorer, TheTimeCostLatchesWithTheLeadAndTheStartEndsTheMission) {
-  Config c = smallConfig();
-  c.mission.max_views = 50;
-  c.mission.time_limit_s = 150;
-  c.mission.reserve_s = 5;
+  const Config c = timeLimited(150);
   SyntheticSensor sensor(building(), c.camera);
   const MissionResult r = Explorer(c, sensor, {}, 2).run();
   ASSERT_EQ(r.status, MissionStatus::ReturnedHome) << r.reason;
