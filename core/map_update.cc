@@ -159,13 +159,51 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
     }
     return true;
   };
+  // The surface rule (MapOptions::protect_surface): a ray carves an occupied voxel that holds a
+  // surface estimate only when it passes through the voxel's inscribed ball and ends more than
+  // protect_distance beyond its centre.
+  const bool protect = map_.protect_surface;
+  const float core_sq = static_cast<float>(0.25 * f.res * f.res);
+  const float far_sq = static_cast<float>(map_.protectDistanceM() * map_.protectDistanceM());
+  Eigen::Vector3f ray_end = o, ray_dir = Eigen::Vector3f::Zero();
+  bool ray_has_end = false;
+  auto carves = [&](std::int64_t i, int kx, int ky, int kz) {
+    if (grid.slot(i) < 0 || grid.state(i) != VoxelState::Occupied) return true;
+    const Eigen::Vector3f v(static_cast<float>(f.keyToCoord(kx)), static_cast<float>(f.keyToCoord(ky)),
+                            static_cast<float>(f.keyToCoord(kz)));
+    const Eigen::Vector3f ov = v - o;
+    const float along = ov.dot(ray_dir);
+    if ((ov - along * ray_dir).squaredNorm() >= core_sq) return false;  // clips an edge or corner
+    return !ray_has_end || (ray_end - v).squaredNorm() > far_sq;         // the same surface, grazed
+  };
+  auto markFreeProtected = [&](int kx, int ky, int kz) {
+    const std::int64_t i = gridIndex(kx, ky, kz);
+    if (i >= 0 && free_stamp_[i] != stamp) {
+      if (!carves(i, kx, ky, kz)) {
+        ++stats_.protected_misses;
+        return true;
+      }
+      free_stamp_[i] = stamp;
+      free_list_.push_back(i);
+    }
+    return true;
+  };
+  auto walk = [&](const Eigen::Vector3f& end, bool has_end) {
+    if (!protect) return detail::walkOctoRay(f, o, end, markFree);
+    ray_end = end;
+    ray_has_end = has_end;
+    ray_dir = end - o;
+    const float len = ray_dir.norm();
+    if (len > 0) ray_dir /= len;
+    return detail::walkOctoRay(f, o, end, markFreeProtected);
+  };
   for (const auto& k : endpoint_keys_) {
     const Eigen::Vector3f c(static_cast<float>(f.keyToCoord(k.x())), static_cast<float>(f.keyToCoord(k.y())),
                             static_cast<float>(f.keyToCoord(k.z())));
     const Eigen::Vector3f d = c - o;
     const double range = std::sqrt(static_cast<double>(d.x() * d.x() + d.y() * d.y() + d.z() * d.z()));
     if (range <= max_range_m) {
-      detail::walkOctoRay(f, o, c, markFree);
+      walk(c, true);
       const std::int64_t i = gridIndex(k.x(), k.y(), k.z());
       if (i >= 0 && occupied_stamp_[i] != stamp) {
         occupied_stamp_[i] = stamp;
@@ -175,7 +213,7 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
       Eigen::Vector3f dir = d;
       if (range > 0) dir /= static_cast<float>(range);
       const Eigen::Vector3f new_end = o + dir * static_cast<float>(max_range_m);
-      detail::walkOctoRay(f, o, new_end, markFree);
+      walk(new_end, false);
     }
   }
 

@@ -1,11 +1,14 @@
 #pragma once
 // Integration of sensor frames into the dense map (MODEL.md sections 2-4).
 //
-// Occupancy follows octomap::OccupancyOcTreeBase::insertPointCloud(..., discretize = true) exactly:
-// end points are discretised to voxel centres, every voxel on a ray from the sensor origin to a
+// Occupancy follows octomap::OccupancyOcTreeBase::insertPointCloud(..., discretize = true): end
+// points are discretised to voxel centres, every voxel on a ray from the sensor origin to a
 // centre is free, the end voxel is occupied (occupied wins), each voxel is updated once per frame
 // with OctoMap's log-odds sensor model and clamping, and returns beyond the frame's max range
-// clear free space up to it. Then every voxel hit in this frame that is occupied gets one pair
+// clear free space up to it. One exception, the surface rule (MapOptions::protect_surface,
+// docs/model.md 19): a ray is not a miss for an occupied voxel holding a surface estimate unless
+// it passes within s/2 of the voxel's centre and ends more than MapOptions::protectDistanceM()
+// from it; with protect_surface = false the map equals OctoMap's voxel for voxel. Then every voxel hit in this frame that is occupied gets one pair
 // estimate (Eq. 6-12, MODEL 4) per stored view (a single-view covariance when it has none), the
 // current covariance and the estimates are fused by covariance intersection (closed-form seed,
 // Ceres refinement), and the view centre is stored when at least s from the stored ones (K max).
@@ -28,6 +31,7 @@ struct IntegrationStats {
   std::int64_t surface_updates = 0;    // covariance fusions
   std::int64_t ci_refined = 0;         // fusions improved by the Ceres refinement
   std::int64_t views_stored = 0;
+  std::int64_t protected_misses = 0;   // misses not applied by the surface rule (per ray)
 };
 
 class MapUpdater {

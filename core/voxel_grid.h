@@ -33,6 +33,19 @@ struct MapOptions {
   double occupancy_threshold = 0.5;
   int max_views_per_voxel = 10;     // K (paper 3.5)
   double sigma_max_sq_m2 = 1e7;     // variance of an unknown voxel (paper 4.2)
+  // The surface rule (docs/model.md, decision 19): a ray carves an occupied voxel holding a
+  // surface estimate only when it passes through the voxel's inscribed ball (within s/2 of its
+  // centre) and ends more than protectDistanceM() from it: a ray meeting a plane at an angle of
+  // at least grazing_angle_deg runs through the plane's voxels only within that distance of its
+  // end. false: OctoMap's rule, every voxel on a ray is a miss.
+  bool protect_surface = true;
+  double grazing_angle_deg = 10.0;
+
+  // sqrt(3) s / sin(grazing angle): beyond it a ray at that angle to a plane is more than a
+  // voxel diagonal away from it.
+  double protectDistanceM() const {
+    return std::sqrt(3.0) * voxel_size_m / std::sin(grazing_angle_deg * 3.14159265358979323846 / 180.0);
+  }
 
   void validate() const {
     requirePositive("map.voxel_size_m", voxel_size_m);
@@ -45,6 +58,7 @@ struct MapOptions {
     requireOpenRange("map.occupancy_threshold", occupancy_threshold, 0.0, 1.0);
     requireRange("map.max_views_per_voxel", max_views_per_voxel, 1, 255);
     requirePositive("map.sigma_max_sq_m2", sigma_max_sq_m2);
+    requireOpenRange("map.grazing_angle_deg", grazing_angle_deg, 0.0, 90.0);
   }
 
   template <class V>
@@ -57,6 +71,11 @@ struct MapOptions {
     v("occupancy_threshold", occupancy_threshold, "occupied above this probability");
     v("max_views_per_voxel", max_views_per_voxel, "K, stored view centres per surface voxel");
     v("sigma_max_sq_m2", sigma_max_sq_m2, "variance of an unknown voxel (paper 4.2)");
+    v("protect_surface", protect_surface,
+      "a ray carves an occupied surface voxel only through its core and far from its own end "
+      "(docs/model.md 19); false: OctoMap's rule");
+    v("grazing_angle_deg", grazing_angle_deg,
+      "with protect_surface: rays meeting a surface at this angle or steeper do not carve it");
   }
 };
 

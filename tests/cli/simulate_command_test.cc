@@ -90,6 +90,31 @@ TEST(SimulateCommand, WritesEveryOutputWithTheDocumentedColumns) {
   EXPECT_EQ(runVantage("config --check " + dir + "/run.yaml").code, 0);
 }
 
+// The surface rule (docs/model.md 19): seen surface is not carved free by later grazing rays, so
+// the observed share of the surface never falls more than 1 % below its peak during a run
+// (before the rule it fell from 59.2 % to 57.0 % at the third view of a 128 px gz_house_1 run,
+// and ended 2 % below its peak).
+TEST(SimulateCommand, TheObservedSurfaceNeverFallsBelowItsPeak) {
+  const std::string dir = testing::TempDir() + "/sim_peak";
+  const Outcome r = runVantage("simulate --scene gz_house_1 --size 96 --frame-rate 4 --candidates 30 --rays 16 "
+                               "--seed 3 -q --config " + std::string(VANTAGE_TEST_DATA_DIR) +
+                               "/small_sim.yaml --views 12 --time-limit 3000 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto m = csv(dir + "/metrics.csv");
+  int col = -1;
+  for (std::size_t i = 0; i < m[0].size(); ++i)
+    if (m[0][i] == "surface_observed_frac") col = static_cast<int>(i);
+  ASSERT_GE(col, 0);
+  ASSERT_GE(m.size(), 9u) << r.out;
+  double peak = 0;
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    const double observed = num(m[i][col]);
+    peak = std::max(peak, observed);
+    EXPECT_GE(observed, 0.99 * peak) << "view " << m[i][0];
+  }
+  EXPECT_GT(peak, 0.3);
+}
+
 TEST(SimulateCommand, SameSeedSameMetricsApartFromTiming) {
   const std::string a = testing::TempDir() + "/sim_s1", b = testing::TempDir() + "/sim_s2";
   ASSERT_EQ(runVantage("simulate " + kSmall + " --views 3 --threads 2 --out " + a).code, 0);

@@ -36,6 +36,11 @@ DepthFrame downFrame(int size, double fx, float depth, const Eigen::Vector3d& at
   return f;
 }
 
+VoxelState stateAt(const VoxelGrid& g, const Eigen::Vector3f& p) {
+  const Eigen::Vector3i k = g.keyOf(p.cast<double>());
+  return g.state(g.index(k.x(), k.y(), k.z()));
+}
+
 int countState(const VoxelGrid& g, VoxelState s) {
   int n = 0;
   for (std::int64_t i = 0; i < g.size(); ++i) n += g.state(i) == s;
@@ -98,8 +103,16 @@ TEST(MapUpdater, MaxRangeClearsFreeSpaceOnly) {
   for (int z = 3; z <= 10; ++z) EXPECT_EQ(g.state(g.index(4, 4, z)), VoxelState::Free) << z;
 }
 
-TEST(MapUpdater, SameAsOctoMapInsertPointCloudDiscretized) {
-  MapOptions m;
+// Four views of the benchmark scene integrated by MapUpdater and by OctoMap's
+// insertPointCloud(..., discretize = true). Counts voxels whose state or log-odds differ, split
+// by whether our map holds the voxel occupied with a surface estimate while OctoMap's log-odds is
+// lower (a miss the surface rule withheld) or anything else.
+struct OctoMapComparison {
+  int known = 0, withheld = 0, other = 0;
+  std::int64_t protected_misses = 0;
+};
+OctoMapComparison compareWithOctoMap(const MapOptions& m) {
+  OctoMapComparison r;
   CameraOptions c;
   VoxelGrid g(benchmarkBox(), m);
   MapUpdater u(m, c);
@@ -127,22 +140,111 @@ TEST(MapUpdater, SameAsOctoMapInsertPointCloudDiscretized) {
         pc.push_back(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
       }
     u.integrate(g, cloud);
+    r.protected_misses += u.lastStats().protected_misses;
     const Eigen::Vector3f o = p.position_m.cast<float>();
     tree.insertPointCloud(pc, octomap::point3d(o.x(), o.y(), o.z()), c.max_range_m, false, true);
   }
-  int mismatches = 0, known = 0;
   for (std::int64_t i = 0; i < g.size(); ++i) {
     const Eigen::Vector3d ctr = g.center(i);
     const octomap::OcTreeNode* n = tree.search(ctr.x(), ctr.y(), ctr.z());
     if (n == nullptr) {
-      mismatches += g.state(i) != VoxelState::Unknown;
-    } else {
-      ++known;
-      mismatches += g.state(i) == VoxelState::Unknown || g.logOdds(i) != n->getLogOdds();
+      r.other += g.state(i) != VoxelState::Unknown;
+      continue;
     }
+    ++r.known;
+    if (g.state(i) != VoxelState::Unknown && g.logOdds(i) == n->getLogOdds()) continue;
+    const bool withheld = g.state(i) == VoxelState::Occupied && g.slot(i) >= 0 && n->getLogOdds() < g.logOdds(i);
+    (withheld ? r.withheld : r.other) += 1;
   }
-  EXPECT_GT(known, 1000);
-  EXPECT_EQ(mismatches, 0);
+  return r;
+}
+
+TEST(MapUpdater, SameAsOctoMapInsertPointCloudDiscretized) {
+  MapOptions m;
+  m.protect_surface = false;  // OctoMap's rule: every voxel equal
+  const OctoMapComparison r = compareWithOctoMap(m);
+  EXPECT_GT(r.known, 1000);
+  EXPECT_EQ(r.withheld + r.other, 0);
+  EXPECT_EQ(r.protected_misses, 0);
+}
+
+// With the surface rule (the default) every voxel still equals OctoMap's except surface voxels
+// that kept a higher log-odds because the rule withheld a miss; and the rule did act here.
+TEST(MapUpdater, TheSurfaceRuleDiffersFromOctoMapOnlyWhereItWithholdsAMiss) {
+  const OctoMapComparison r = compareWithOctoMap(MapOptions{});
+  EXPECT_GT(r.known, 1000);
+  EXPECT_EQ(r.other, 0);
+  EXPECT_GT(r.protected_misses, 0);
+  EXPECT_GT(r.withheld, 0);
+}
+
+// A wall one voxel thick (the plane x = 0.25 m through voxel centres, 8 x 7 voxels) seen head-on,
+// then from six poses along it at grazing angles of 12 to 24 deg, each frame sampling only the
+// wall's far column (a grazing view samples a wall sparsely). The rays to that column run inside
+// the wall's voxel slab over their last 0.25 m / sin(angle) <= 1.2 m, through wall voxels the frame
+// does not hit: OctoMap's rule counts a miss for each and carves them after three frames (0.85 -
+// 3 x 0.41 < 0); the surface rule (those voxels lie within sqrt(3) s / sin 10 deg = 5 m of the ray's
+// end) keeps all 56.
+int wallVoxelsLeftAfterGrazingViews(const MapOptions& m) {
+  Box box;
+  box.min_m = Eigen::Vector3d(-1, -8, 0);
+  box.max_m = Eigen::Vector3d(6, 4, 5);
+  VoxelGrid g(box, m);
+  MapUpdater u(m, CameraOptions{});
+  auto wallPoint = [](int j, int k) { return Eigen::Vector3f(0.25f, -1.75f + 0.5f * j, 0.75f + 0.5f * k); };
+  PointCloudFrame head_on;
+  head_on.origin_m = {5.0, 0.0, 2.25};
+  for (int j = 0; j < 8; ++j)
+    for (int k = 0; k < 7; ++k) head_on.points_m.push_back(wallPoint(j, k));
+  u.integrate(g, head_on);
+  int wall = 0;
+  for (int j = 0; j < 8; ++j)
+    for (int k = 0; k < 7; ++k) wall += stateAt(g, wallPoint(j, k)) == VoxelState::Occupied;
+  EXPECT_EQ(wall, 56);
+  for (int f = 0; f < 6; ++f) {
+    PointCloudFrame grazing;
+    grazing.origin_m = {2.0, -6.0 + 0.3 * f, 2.25};
+    for (int k = 0; k < 7; ++k) grazing.points_m.push_back(wallPoint(7, k));
+    u.integrate(g, grazing);
+  }
+  int left = 0;
+  for (int j = 0; j < 8; ++j)
+    for (int k = 0; k < 7; ++k) left += stateAt(g, wallPoint(j, k)) == VoxelState::Occupied;
+  return left;
+}
+
+TEST(MapUpdater, AThinWallSeenAtGrazingAnglesKeepsItsSurface) {
+  EXPECT_EQ(wallVoxelsLeftAfterGrazingViews(MapOptions{}), 56);
+  MapOptions octomap_rule;
+  octomap_rule.protect_surface = false;
+  EXPECT_LT(wallVoxelsLeftAfterGrazingViews(octomap_rule), 56);  // the erosion the rule prevents
+}
+
+// The rule still lets real evidence through: a lone surface voxel in open space (one stray
+// return) that later rays pass straight through, along its centre line and on to a wall 8 m
+// behind it (beyond the 5 m of the rule), is carved after three frames, as OctoMap would
+// (0.85 - 3 x 0.41 < 0).
+TEST(MapUpdater, RaysThroughASurfaceVoxelsCoreFarFromTheirEndStillCarveIt) {
+  Box box;
+  box.min_m = Eigen::Vector3d(-4, -8, 0);
+  box.max_m = Eigen::Vector3d(8, 4, 5);
+  MapOptions m;
+  VoxelGrid g(box, m);
+  MapUpdater u(m, CameraOptions{});
+  const Eigen::Vector3f stray(5.25f, 0.25f, 2.25f);
+  PointCloudFrame first;
+  first.origin_m = {5.25, -5.0, 2.25};
+  first.points_m = {stray};
+  u.integrate(g, first);
+  ASSERT_EQ(stateAt(g, stray), VoxelState::Occupied);
+  for (int f = 0; f < 3; ++f) {
+    PointCloudFrame through;
+    through.origin_m = {7.25, 0.25, 2.25};                        // looking along -x
+    through.points_m = {Eigen::Vector3f(-2.75f, 0.25f, 2.25f)};   // 8 m behind the stray voxel
+    u.integrate(g, through);
+    EXPECT_EQ(stateAt(g, stray), f < 2 ? VoxelState::Occupied : VoxelState::Free) << f;
+    EXPECT_EQ(u.lastStats().protected_misses, 0);
+  }
 }
 
 TEST(MapUpdater, ViewStorageRuleAndFusionShrinksDepthVariance) {

@@ -74,11 +74,18 @@ TEST(Explorer, ShortMissionReducesUncertaintyAndStaysClear) {
     EXPECT_LE(r.views[i].global_uncertainty, r.views[i - 1].global_uncertainty + 0.02);
   }
   // An independent reference for what the map should hold: the surface points that the pixels
-  // of the flown frames hit (rendered again here from the trajectory, ground excluded). The map
-  // holds 81 % of their voxels as occupied: later grazing rays carve some seen surface free
-  // (issue 18 wants none lost); below 80 % this test fails.
+  // of the flown frames hit (rendered again here from the trajectory, ground excluded). The
+  // building's faces lie on voxel boundaries, so a point belongs to the voxel on either side of
+  // its face (the map discretises the end point, which float rounding puts on one side): the
+  // map holds the point when one of the two voxels 1 mm before and after it along the ray is
+  // occupied. With the surface rule (docs/model.md 19) the map holds 1380 of 1390 (99.3 %; with
+  // OctoMap's rule, map.protect_surface: false, 1352).
   const VoxelGrid& map = explorer.map();
-  std::vector<std::int64_t> seen;
+  std::vector<std::pair<std::int64_t, std::int64_t>> seen;  // the voxels before and after
+  auto indexOf = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3i k = map.keyOf(p);
+    return map.inside(k) ? map.index(k.x(), k.y(), k.z()) : std::int64_t{-1};
+  };
   for (const auto& s : r.trajectory) {
     const DepthFrame f = renderDepthFrame(building(), s.pose, c.camera, c.camera.render_image_size_px);
     for (int row = 0; row < f.height; ++row)
@@ -86,20 +93,20 @@ TEST(Explorer, ShortMissionReducesUncertaintyAndStaysClear) {
         const float z = f.depth_m[row * f.width + col];
         if (!(z > 0)) continue;
         const Eigen::Vector3d ray((col + 0.5 - f.cx_px) / f.fx_px, (row + 0.5 - f.cy_px) / f.fy_px, 1.0);
-        // 1 mm past the surface along the ray: the faces lie on voxel boundaries.
-        const Eigen::Vector3d hit = f.T_world_camera * (ray * z + ray.normalized() * 1e-3);
-        const Eigen::Vector3i k = map.keyOf(hit);
-        if (hit.z() < 0.25 || !map.inside(k)) continue;  // the ground
-        seen.push_back(map.index(k.x(), k.y(), k.z()));
+        const Eigen::Vector3d step = ray.normalized() * 1e-3;
+        const Eigen::Vector3d before = f.T_world_camera * (ray * z - step), after = f.T_world_camera * (ray * z + step);
+        if (after.z() < 0.25) continue;  // the ground
+        const std::int64_t a = indexOf(before), b = indexOf(after);
+        if (a >= 0 && b >= 0) seen.emplace_back(a, b);
       }
   }
   std::sort(seen.begin(), seen.end());
   seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
   ASSERT_GT(seen.size(), 200u);
-  std::size_t occupied = 0;
-  for (std::int64_t i : seen) occupied += map.state(i) == VoxelState::Occupied ? 1 : 0;
-  EXPECT_GE(static_cast<double>(occupied) / static_cast<double>(seen.size()), 0.8)
-      << occupied << " of " << seen.size();
+  std::size_t held = 0;
+  for (const auto& [a, b] : seen)
+    held += map.state(a) == VoxelState::Occupied || map.state(b) == VoxelState::Occupied ? 1 : 0;
+  EXPECT_GE(static_cast<double>(held), 0.99 * static_cast<double>(seen.size())) << held << " of " << seen.size();
   const Box solid = building().solids[0];
   for (const auto& s : r.trajectory) {
     if (s.pose.position_m.z() < c.mission.min_altitude_m) continue;  // take-off and landing
