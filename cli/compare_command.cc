@@ -46,6 +46,7 @@ Command addCompareCommand(CLI::App& app) {
             base.mission.time_cost = false;         // MODEL 10: time-dependent cost off
             base.mission.return_guarantee = false;  // the paper's comparison runs without it
             base.mission.stop_on_nonpositive_utility = false;  // every run flies its N views
+            base.mission.stop_when_explored = false;
             if (!args->sim.time_limit_s) base.mission.time_limit_s = 1e6;
 
             std::vector<std::string> methods;

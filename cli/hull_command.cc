@@ -23,6 +23,7 @@
 #include "io/map_io.h"
 #include "io/mesh_io.h"
 #include "io/scene.h"
+#include "io/visible_surface.h"
 
 namespace vantage::cli {
 namespace {
@@ -52,21 +53,6 @@ Box parseBox(const std::vector<double>& v) {
   box.max_m = {v[3], v[4], v[5]};
   box.validate("--box");
   return box;
-}
-
-// The scene's ground-truth occupancy as a fully observed map: the voxels the mesh passes through
-// and the ground layer occupied, every other voxel of the box free.
-VoxelGrid sceneMap(const io::Scene& scene, const Box& box) {
-  VoxelGrid grid(box, MapOptions{});
-  const float occupied = grid.occupiedThresholdLogOdds() + 2.0f;
-  const float free_l = grid.occupiedThresholdLogOdds() - 2.0f;
-  for (std::int64_t i = 0; i < grid.size(); ++i) grid.setLogOdds(i, free_l);
-  for (std::int64_t i : io::groundTruthSurfaceVoxels(scene.mesh, grid)) grid.setLogOdds(i, occupied);
-  const int ground = grid.groundLayer();
-  if (ground >= 0 && ground < grid.nz())
-    for (int iy = 0; iy < grid.ny(); ++iy)
-      for (int ix = 0; ix < grid.nx(); ++ix) grid.setLogOdds(grid.index(ix, iy, ground), occupied);
-  return grid;
 }
 
 std::string pointsPly(const std::vector<Eigen::Vector3d>& points) {
@@ -110,7 +96,7 @@ int runHull(const HullArgs& args) {
     const io::Scene scene = io::loadScene(args.scene, meshPlacement(args.mesh));
     if (const std::string note = placementNote(scene); !note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
     const Box box = args.box.empty() ? scene.default_box : parseBox(args.box);
-    grid = std::make_unique<VoxelGrid>(sceneMap(scene, box));
+    grid = std::make_unique<VoxelGrid>(io::groundTruthMap(scene.mesh, box, MapOptions{}));
     source = "scene " + scene.name + " (fully observed)";
   }
   const geometry::Hull hull = geometry::buildHull(*grid, args.hull);

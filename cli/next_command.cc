@@ -63,7 +63,7 @@ Command addNextCommand(CLI::App& app) {
     std::vector<mission::RankedCandidate> chosen;
     nlohmann::json reply =
         decideJson(config, setup.polygon_m, map, state, flags->count, &chosen, flags->threads);
-    if (reply["status"] != "ok") {  // the state is unusable: say why, exit 4
+    if (reply["status"] != "ok" && reply["status"] != "explored") {  // the state is unusable: say why, exit 4
       std::cout << reply.dump(2) << "\n";
       throw PlanningError(reply["reason"].get<std::string>());
     }

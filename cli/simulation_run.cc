@@ -15,6 +15,7 @@
 #include "io/map_io.h"
 #include "io/report.h"
 #include "io/sim_sensor.h"
+#include "io/visible_surface.h"
 
 namespace vantage::cli {
 
@@ -57,8 +58,13 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
   io::makeDirectories(out_dir);
   io::writeConfig(config, out_dir + "/run.yaml");
   writeSceneJson(scene, out_dir + "/scene.json");
-  VoxelGrid truth_grid(config.mission.box, config.map);
-  std::vector<std::int64_t> truth = io::groundTruthSurfaceVoxels(scene.mesh, truth_grid);
+  const VoxelGrid truth_grid(config.mission.box, config.map);
+  mission::SurfaceTruth truth;
+  truth.all = io::groundTruthSurfaceVoxels(scene.mesh, truth_grid);
+  if (progress) std::fprintf(stderr, "%sground truth: the surface a camera of the flight envelope can see ...\n", label.c_str());
+  io::VisibleSurfaceOptions visible;
+  visible.threads = threads;
+  truth.visible = io::visibleSurfaceVoxels(scene.mesh, truth_grid, config, visible).voxels;
   mission::Explorer explorer(config, sensor, std::move(truth), threads);
 
   const bool tty = ::isatty(STDERR_FILENO);
@@ -111,11 +117,12 @@ void printSummary(const SimulationOutcome& o, std::ostream& out) {
     std::vector<double> d;
     for (const auto& x : r.views) d.push_back(x.decision_wall_s);
     std::snprintf(line, sizeof line,
-                  "global uncertainty: %.4f   explored voxels: %lld   surface observed: %.1f %%  "
-                  "(sigma <= 0.1 m: %.1f %%)\ndecision time: median %.3f s   min clearance to the "
-                  "mesh: %.2f m\n",
+                  "global uncertainty: %.4f   explored voxels: %lld\nvisible surface observed: %.1f %%  "
+                  "(sigma <= 0.1 m: %.1f %%)   all surface observed: %.1f %%\ndecision time: median %.3f s   "
+                  "min clearance to the mesh: %.2f m\n",
                   v.global_uncertainty, static_cast<long long>(v.explored_voxels),
-                  100.0 * v.surface_observed_frac, 100.0 * v.surface_good_frac, io::percentile(d, 50.0),
+                  100.0 * v.surface_observed_frac, 100.0 * v.surface_good_frac,
+                  100.0 * v.surface_observed_all_frac, io::percentile(d, 50.0),
                   o.min_clearance_to_mesh_m);
     out << line;
   }

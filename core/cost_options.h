@@ -20,6 +20,10 @@ struct CostOptions {
   // Where the dynamic weights ramp: "remaining_time" (w_min at the latched t_critical, w_max at
   // t_max - t_reserve; docs/model.md) or "time_limit" (Eq. 18 as printed).
   std::string weight_ramp = "remaining_time";
+  // theta also counts the angle between the straight line from the previous view to the vehicle
+  // and the straight line on to the candidate, the turn Fig. 8's direction changes measure
+  // (docs/model.md 20); false: only the turns along the path (MODEL 6).
+  bool turn_includes_view_legs = true;
 
   void validate() const {
     requireNonNegative("cost.distance_weight_per_m", distance_weight_per_m);
@@ -50,6 +54,9 @@ struct CostOptions {
     v("ramp_start_fraction", ramp_start_fraction,
       "Eq. (18): dynamic weights go from w_min at this share of t_max to w_max at t_max "
       "(with weight_ramp: time_limit)");
+    v("turn_includes_view_legs", turn_includes_view_legs,
+      "theta also counts the turn between the straight lines previous view -> vehicle -> candidate "
+      "(the direction-change metric); false: turns along the path only (MODEL 6)");
     v("weight_ramp", weight_ramp,
       "remaining_time: dynamic weights ramp from w_min at t_critical to w_max at t_max - reserve_s; "
       "time_limit: Eq. (18) as printed");

@@ -174,9 +174,9 @@ ImageBounds boxImageBounds(const Eigen::Matrix3d& R, const Eigen::Vector3d& o, c
 
 template <class Policy>
 double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vector<Eigen::Vector3d>& rays,
-                      double r_max, const Pose& view, GainScratch& scratch) {
+                      double r_max, const Pose& view, GainScratch& scratch, bool new_frame = true) {
   const detail::DdaFrame f(g);
-  scratch.beginFrame(g.size());
+  if (new_frame) scratch.beginFrame(g.size());
   const std::uint8_t* state = g.stateArray().data();
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const int ox = f.key_offset.x(), oy = f.key_offset.y(), oz = f.key_offset.z();
@@ -264,8 +264,9 @@ template <class Policy>
 class DenseGainModel final : public GainModel {
  public:
   DenseGainModel(const char* name, bool baseline, Policy policy, std::vector<Eigen::Vector3d> rays,
-                 double r_max)
-      : name_(name), baseline_(baseline), policy_(policy), rays_(std::move(rays)), r_max_(r_max) {}
+                 double r_max, bool distinct_voxels)
+      : name_(name), baseline_(baseline), policy_(policy), rays_(std::move(rays)), r_max_(r_max),
+        distinct_voxels_(distinct_voxels) {}
   const char* name() const override { return name_; }
   bool isBaseline() const override { return baseline_; }
   double frameGain(const VoxelGrid& grid, const Pose& view, GainScratch& scratch) const override {
@@ -273,8 +274,11 @@ class DenseGainModel final : public GainModel {
   }
   double expectedGain(const VoxelGrid& grid, const std::vector<Pose>& views,
                       GainScratch& scratch) const override {
+    // GainOptions::path_gain: distinct_voxels keeps the visited bits over the views, so that a
+    // voxel counts once per path, in the first view whose rays reach it.
     double sum = 0;
-    for (const auto& v : views) sum += denseFrameGain(grid, policy_, rays_, r_max_, v, scratch);
+    if (distinct_voxels_) scratch.beginFrame(grid.size());
+    for (const auto& v : views) sum += denseFrameGain(grid, policy_, rays_, r_max_, v, scratch, !distinct_voxels_);
     return sum;
   }
 
@@ -284,9 +288,16 @@ class DenseGainModel final : public GainModel {
   Policy policy_;
   std::vector<Eigen::Vector3d> rays_;
   double r_max_;
+  bool distinct_voxels_;
 };
 
 }  // namespace
+
+double newSurfaceFrameGain(const GainOptions& gain, const CameraOptions& camera, const MapOptions& map,
+                           double range_m) {
+  const detail::PolicyParams p = detail::policyParams(gain, detail::depthModelOf(camera, map));
+  return p.num_rays * detail::unknownVoxelGain(range_m * range_m, p);
+}
 
 std::unique_ptr<GainModel> makeGainModel(const GainOptions& gain, const CameraOptions& camera,
                                          const MapOptions& map) {
@@ -302,7 +313,7 @@ std::unique_ptr<GainModel> makeGainModel(const GainOptions& gain, const CameraOp
     using P = decltype(policy);
     model = std::make_unique<DenseGainModel<P>>(name, gain.model != "expected_uncertainty", policy,
                                                 gainRayDirections(gain.rays_per_axis, camera.fov_deg),
-                                                camera.max_range_m);
+                                                camera.max_range_m, gain.path_gain == "distinct_voxels");
   });
   if (!model) failOption("gain.model", gain.model, "has no implementation");
   return model;

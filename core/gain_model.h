@@ -52,6 +52,12 @@ class GainModel {
 std::unique_ptr<GainModel> makeGainModel(const GainOptions& gain, const CameraOptions& camera,
                                          const MapOptions& map);
 
+// The expected-uncertainty gain (nats) of a frame each of whose R x R rays meets one unknown
+// voxel at `range_m` and ends there: R^2 ln(sigma_max^2 / sigma_lat^2), sigma_lat = range_m
+// sigma_img / f (MODEL 5). The unit of GainOptions::worth_fraction.
+double newSurfaceFrameGain(const GainOptions& gain, const CameraOptions& camera, const MapOptions& map,
+                           double range_m);
+
 // Unit ray directions in the camera frame (optical: z forward, x right, y down), row-major over
 // an R x R image with the camera's field of view (pixel centres).
 std::vector<Eigen::Vector3d> gainRayDirections(int rays_per_axis, double fov_deg);

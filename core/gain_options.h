@@ -22,7 +22,20 @@ struct GainOptions {
   double min_visibility = 0.05;                // a ray through unknown space stops below this
   double unknown_occupancy = 0.5;              // prior occupancy of unknown space
   double frame_spacing_m = 1.0;                // predicted frames along a path
-  double gain_scale = 0.3;                     // multiplies I in U = s I - cost (calibrated: docs/model.md)
+  // A path's gain (docs/model.md 20): "distinct_voxels" counts each voxel once per path, in the
+  // first predicted frame that reaches it; "sum_of_frames" sums the frames' gains, each against
+  // the current map (MODEL 6 as printed: a voxel seen by n frames counts n times).
+  std::string path_gain = "distinct_voxels";
+  // How gain and cost are balanced (docs/model.md, decision 20): "per_decision" U = I / I_max -
+  // d / d_max - theta / pi - T(t) [f + d_start + z] / (w_d d_max), each term a share of the
+  // decision's own range (I_max, d_max: the largest gain and path among its candidates);
+  // "gain_scale" U = gain_scale I - cost (Eq. 4 and 17 with a scale: the paper's form).
+  std::string balance = "per_decision";
+  // A candidate is worth flying to when its gain per metre of path reaches this share of a
+  // new-surface frame (every ray meets one unknown voxel at the hull offset) per frame spacing
+  // (MissionOptions::stop_when_explored).
+  double worth_fraction = 0.0003;
+  double gain_scale = 0.3;                     // with balance gain_scale (docs/model.md)
   double proximity_max_distance_m = 2.0;       // proximity count: unknown voxels this close count
 
   void validate() const {
@@ -37,7 +50,12 @@ struct GainOptions {
     requireOpenRange("gain.min_visibility", min_visibility, 0.0, 1.0);
     requireOpenRange("gain.unknown_occupancy", unknown_occupancy, 0.0, 1.0);
     requirePositive("gain.frame_spacing_m", frame_spacing_m);
+    if (path_gain != "distinct_voxels" && path_gain != "sum_of_frames")
+      failOption("gain.path_gain", path_gain, "must be one of distinct_voxels, sum_of_frames");
     requirePositive("gain.gain_scale", gain_scale);
+    if (balance != "per_decision" && balance != "gain_scale")
+      failOption("gain.balance", balance, "must be one of per_decision, gain_scale");
+    requireOpenRange("gain.worth_fraction", worth_fraction, 0.0, 1.0);
     requirePositive("gain.proximity_max_distance_m", proximity_max_distance_m);
   }
 
@@ -50,7 +68,17 @@ struct GainOptions {
     v("min_visibility", min_visibility, "a ray through unknown space stops below this P_vis");
     v("unknown_occupancy", unknown_occupancy, "prior occupancy of unknown space");
     v("frame_spacing_m", frame_spacing_m, "predicted frames every this many metres of path");
-    v("gain_scale", gain_scale, "s in U = s I - cost; 0.3 matches the paper's turn balance (docs/model.md), 1 is MODEL's");
+    v("path_gain", path_gain,
+      "distinct_voxels: a voxel counts once per path (first frame reaching it); sum_of_frames: the "
+      "frames' gains summed (MODEL 6 as printed)");
+    v("balance", balance,
+      "per_decision: U = I / I_max - d / d_max - theta / pi - time terms / (w_d d_max) over the decision's "
+      "candidates (no scale to calibrate); gain_scale: U = gain_scale * I - cost (the paper's form)");
+    v("worth_fraction", worth_fraction,
+      "a candidate is worth flying to when its gain per metre reaches this share of a new-surface frame "
+      "(every ray meets new surface at the hull offset) per frame spacing");
+    v("gain_scale", gain_scale,
+      "s in U = s I - cost with balance gain_scale; 0.3 matched the paper's turn balance on the bundled scenes (docs/model.md)");
     v("proximity_max_distance_m", proximity_max_distance_m,
       "proximity count: unknown voxels within this distance behind a surface");
   }

@@ -18,7 +18,8 @@ namespace vantage::io {
 
 const char* const kMetricsCsvHeader =
     "view,mission_time_s,decision_wall_s,decision_cpu_s,path_length_m,global_uncertainty,explored_voxels,"
-    "surface_observed_frac,surface_good_frac,direction_change_deg,gain,cost,utility,t_critical_s,"
+    "surface_observed_frac,surface_good_frac,surface_observed_all_frac,direction_change_deg,gain,cost,utility,"
+    "t_critical_s,"
     "return_time_s,margin_s,x_m,y_m,z_m,yaw_deg,pitch_deg,candidates_sampled,candidates_reachable,"
     "predicted_frames,time_cost_active";
 
@@ -104,6 +105,7 @@ ordered_json viewJson(const ViewRecord& v) {
   o["explored_voxels"] = v.explored_voxels;
   o["surface_observed_frac"] = jnum(v.surface_observed_frac);
   o["surface_good_frac"] = jnum(v.surface_good_frac);
+  o["surface_observed_all_frac"] = jnum(v.surface_observed_all_frac);
   o["direction_change_deg"] = jnum(v.direction_change_deg);
   o["gain"] = jnum(v.gain);
   o["cost"] = jnum(v.cost);
@@ -305,7 +307,7 @@ std::string metricsCsv(const MissionResult& result) {
     out += std::to_string(v.view) + "," + fixed(v.mission_time_s, 4) + "," + fixed(v.decision_wall_s, 6) + "," +
            fixed(v.decision_cpu_s, 6) + "," + g(v.path_length_m) + "," + g(v.global_uncertainty) + "," +
            std::to_string(v.explored_voxels) + "," + g(v.surface_observed_frac) + "," + g(v.surface_good_frac) +
-           "," + g(v.direction_change_deg) + "," + g(v.gain) + "," + g(v.cost) + "," + g(v.utility) + "," +
+           "," + g(v.surface_observed_all_frac) + "," + g(v.direction_change_deg) + "," + g(v.gain) + "," + g(v.cost) + "," + g(v.utility) + "," +
            fixed(v.t_critical_s, 4) + "," + fixed(v.return_time_s, 4) + "," + fixed(v.margin_s, 4) + "," +
            g(v.pose.position_m.x()) + "," + g(v.pose.position_m.y()) + "," + g(v.pose.position_m.z()) + "," +
            g(radToDeg(v.pose.yaw_rad)) + "," + g(radToDeg(v.pose.pitch_rad)) + "," +
@@ -358,6 +360,7 @@ void writeMissionReport(const MissionResult& result, const std::string& status_n
   s["final_explored_voxels"] = last ? ordered_json(last->explored_voxels) : ordered_json(nullptr);
   s["final_surface_observed_frac"] = last ? jnum(last->surface_observed_frac) : ordered_json(nullptr);
   s["final_surface_good_frac"] = last ? jnum(last->surface_good_frac) : ordered_json(nullptr);
+  s["final_surface_observed_all_frac"] = last ? jnum(last->surface_observed_all_frac) : ordered_json(nullptr);
   s["map_global_uncertainty"] = jnum(globalUncertainty(final_map));
   s["map_explored_voxels"] = exploredVoxels(final_map);
   s["decision_wall_median_s"] = jnum(percentile(wall, 50.0));

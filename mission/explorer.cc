@@ -45,6 +45,7 @@ const char* decisionStatusName(DecisionStatus status) {
     case DecisionStatus::Ok: return "ok";
     case DecisionStatus::NoReturn: return "no_return";
     case DecisionStatus::InsideStructure: return "inside_structure";
+    case DecisionStatus::Explored: return "explored";
   }
   return "unknown";
 }
@@ -145,7 +146,7 @@ std::vector<std::int64_t> freeVoxelsNear(const VoxelGrid& grid, const geometry::
 struct Explorer::Impl {
   Config config;
   SensorSource* sensor;  // null for replanning
-  std::vector<std::int64_t> truth;
+  SurfaceTruth truth;
   int threads;
   VoxelGrid grid;
   MapUpdater updater;
@@ -159,13 +160,16 @@ struct Explorer::Impl {
   // Vehicle state at the decision.
   Eigen::Vector3d position_m;
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // of the last leg flown
+  // The straight line from the previous view (or above the start) to the current one: the turn
+  // the direction-change metric measures (docs/model.md 6, 20). Zero: none yet.
+  Eigen::Vector3d leg_direction = Eigen::Vector3d::Zero();
   double t_s = 0;
   bool latched = false;  // T(t) = 1 from t_latched_s on (MODEL 6)
   double t_latched_s = std::numeric_limits<double>::infinity();
   MissionResult result;
   DepthFrame frame;
 
-  Impl(const Config& c, SensorSource* s, std::vector<std::int64_t> truth_voxels, int n_threads,
+  Impl(const Config& c, SensorSource* s, SurfaceTruth truth_voxels, int n_threads,
        VoxelGrid map)
       : config((c.validate(), c)),
         sensor(s),
@@ -280,6 +284,9 @@ struct Explorer::Impl {
         c.path = pr.path;
         c.path_length_m = c.path.lengthM();
         c.max_turn_rad = c.path.maxDirectionChangeRad(direction);
+        const Eigen::Vector3d to_candidate = c.pose.position_m - position_m;
+        if (config.cost.turn_includes_view_legs && leg_direction.norm() > 0 && to_candidate.norm() > 1e-9)
+          c.max_turn_rad = std::max(c.max_turn_rad, geometry::angleBetweenRad(leg_direction, to_candidate));
         if (!c.is_home) {
           const Router::Return r = router.returnFrom(c.pose.position_m);
           if (!r.planned) {  // MODEL 6: only a planned return counts
@@ -319,20 +326,63 @@ struct Explorer::Impl {
     work();
     for (auto& th : pool) th.join();
 
+  }
+
+  // The factor of the reported gain: gain.gain_scale with balance gain_scale (the I of U = s I -
+  // cost), else 1 (nats; the baselines' own units).
+  double gainScale() const {
+    return !gain_model->isBaseline() && config.gain.balance == "gain_scale" ? config.gain.gain_scale : 1.0;
+  }
+
+  // MissionOptions::stop_when_explored: the valid candidates other than the start whose gain per
+  // metre of path reaches GainOptions::worth_fraction of a new-surface frame per frame spacing.
+  int countWorthy(const std::vector<Scored>& cands) const {
+    const double unit = newSurfaceFrameGain(config.gain, config.camera, config.map, config.hull.offset_m);
+    const double per_m = config.gain.worth_fraction * unit / config.gain.frame_spacing_m;
+    int worthy = 0;
+    for (const auto& c : cands)
+      worthy += c.valid && !c.is_home && c.gain >= per_m * std::max(c.path_length_m, config.gain.frame_spacing_m);
+    return worthy;
+  }
+
+  // Utilities of the valid candidates: the baselines' normalised gain (MODEL 9), or Eq. (4) with
+  // the balance of GainOptions::balance.
+  void rank(std::vector<Scored>& cands) const {
     if (gain_model->isBaseline()) {  // MODEL 9: gain normalised over the candidates, no cost
-      double best = 0;
+      double best_gain = 0;
       for (const auto& c : cands)
-        if (c.valid) best = std::max(best, c.gain);
+        if (c.valid) best_gain = std::max(best_gain, c.gain);
       for (auto& c : cands) {
         if (!c.valid) continue;
         c.cost = CostBreakdown{};
-        c.utility = best > 0 ? c.gain / best : 0.0;
+        c.utility = best_gain > 0 ? c.gain / best_gain : 0.0;
       }
-    } else {
+      return;
+    }
+    if (config.gain.balance == "gain_scale") {
       for (auto& c : cands)
         if (c.valid) c.utility = utility(c.gain, config.gain.gain_scale, c.cost.total);
+      return;
+    }
+    // per_decision (docs/model.md 20): every term in shares of this decision's own range, the
+    // gain of the best candidate, the longest path, half a turn, so that neither the building's
+    // size nor the gain's units set the balance; the time terms in units of w_d times that path.
+    double best_gain = 0, longest_m = config.gain.frame_spacing_m;
+    for (const auto& c : cands) {
+      if (!c.valid) continue;
+      best_gain = std::max(best_gain, c.gain);
+      longest_m = std::max(longest_m, c.path_length_m);
+    }
+    const double time_unit = config.cost.distance_weight_per_m * longest_m;
+    for (auto& c : cands) {
+      if (!c.valid) continue;
+      const double gain = best_gain > 0 ? c.gain / best_gain : 0.0;
+      const CostBreakdown& k = c.cost;
+      c.utility = gain - c.path_length_m / longest_m - c.max_turn_rad / kPi -
+                  (time_unit > 0 ? (k.obstacle_below + k.start_distance + k.altitude) / time_unit : 0.0);
     }
   }
+
 
   // One decision from the current state: hull, candidates, paths, scores (nothing is flown).
   struct Decide {
@@ -344,6 +394,7 @@ struct Explorer::Impl {
     bool time_cost_active = false;
     std::vector<Scored> cands;
     int sampled = 0, best = -1, reachable = 0, out_of_time = 0, no_path = 0, no_return = 0, frames = 0;
+    int worthy = 0;        // valid candidates other than the start that pay for their motion
     int others_valid = 0;  // valid candidates other than the start
     double best_gain = 0;
   };
@@ -394,6 +445,8 @@ struct Explorer::Impl {
       d.cands.push_back(h);
     }
     score(d.cands, *d.routes, d.back, d.time_cost_active, ramp);
+    rank(d.cands);
+    d.worthy = countWorthy(d.cands);
     for (int i = 0; i < static_cast<int>(d.cands.size()); ++i) {
       const Scored& c = d.cands[i];
       d.out_of_time += c.out_of_time ? 1 : 0;
@@ -409,6 +462,11 @@ struct Explorer::Impl {
     return d;
   }
 
+  // MissionOptions::stop_when_explored: candidates remain but none pays for its motion.
+  bool exploredNow(const Decide& d) const {
+    return config.mission.stop_when_explored && !gain_model->isBaseline() && d.others_valid > 0 && d.worthy == 0;
+  }
+
   MissionResult run(const std::function<void(const Progress&)>& progress) {
     if (!sensor) throw PlanningError("this explorer has no sensor: it can only plan the next view");
     const MissionOptions& mo = config.mission;
@@ -418,6 +476,7 @@ struct Explorer::Impl {
     Timeline timeline(config, geofence_m);
     t_s = 0;
     position_m = home_m;
+    direction = leg_direction = Eigen::Vector3d::Zero();
     result.trajectory.push_back({0.0, Pose{home_m, yawTowardsAxis(home_m, axis_xy), pitch_rad}});
     integrateAt(result.trajectory.back().pose, 0.0);
 
@@ -467,6 +526,13 @@ struct Explorer::Impl {
         break;
       }
       const int best = d.best;
+      if (exploredNow(d)) {  // what is left is not worth the flight
+        status = MissionStatus::Explored;
+        reason = "explored: none of the " + std::to_string(d.others_valid) +
+                 " reachable candidates is worth flying to (gain per metre below gain.worth_fraction of a "
+                 "new-surface frame); returned home and landed";
+        break;
+      }
       if (best < 0) {
         if (d.out_of_time > 0) {
           status = MissionStatus::ReturnedHome;
@@ -533,14 +599,15 @@ struct Explorer::Impl {
       v.leg_length_m = f.flown.lengthM();
       v.global_uncertainty = globalUncertainty(grid);
       v.explored_voxels = exploredVoxels(grid);
-      if (truth.empty()) {
-        v.surface_observed_frac = v.surface_good_frac = std::numeric_limits<double>::quiet_NaN();
-      } else {
-        const SurfaceCoverage cov = surfaceCoverage(grid, truth);
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      v.surface_observed_frac = v.surface_good_frac = v.surface_observed_all_frac = nan;
+      if (!truth.visible.empty()) {
+        const SurfaceCoverage cov = surfaceCoverage(grid, truth.visible);
         v.surface_observed_frac = cov.observed_frac;
         v.surface_good_frac = cov.good_frac;
       }
-      v.gain = c.gain * (gain_model->isBaseline() ? 1.0 : config.gain.gain_scale);
+      if (!truth.all.empty()) v.surface_observed_all_frac = surfaceCoverage(grid, truth.all).observed_frac;
+      v.gain = c.gain * gainScale();
       v.cost = c.cost.total;
       v.utility = c.utility;
       v.t_critical_s = d.t_critical;
@@ -552,6 +619,8 @@ struct Explorer::Impl {
       v.predicted_frames = d.frames;
       v.direction_change_deg = std::numeric_limits<double>::quiet_NaN();
       result.views.push_back(v);
+      const std::size_t nv = result.views.size();
+      leg_direction = v.pose.position_m - (nv == 1 ? aboveHome(mo, v.pose.position_m) : result.views[nv - 2].pose.position_m);
 
       if (progress) {
         Progress p;
@@ -626,12 +695,12 @@ struct Explorer::Impl {
   }
 };
 
-Explorer::Explorer(const Config& config, SensorSource& sensor, std::vector<std::int64_t> truth_voxels,
+Explorer::Explorer(const Config& config, SensorSource& sensor, SurfaceTruth truth_voxels,
                    int threads)
     : impl_(std::make_unique<Impl>(config, &sensor, std::move(truth_voxels), threads,
                                    VoxelGrid((config.validate(), config.mission.box), config.map))) {}
 Explorer::Explorer(const Config& config, VoxelGrid map, int threads)
-    : impl_(std::make_unique<Impl>(config, nullptr, std::vector<std::int64_t>{}, threads, std::move(map))) {}
+    : impl_(std::make_unique<Impl>(config, nullptr, SurfaceTruth{}, threads, std::move(map))) {}
 Explorer::~Explorer() = default;
 
 MissionResult Explorer::run(const std::function<void(const Progress&)>& progress) {
@@ -646,6 +715,7 @@ Decision Explorer::decideNext(const VehicleState& state) {
   Impl& m = *impl_;
   m.position_m = state.position_m;
   m.direction = state.direction_of_motion;
+  m.leg_direction = state.direction_of_motion;
   m.t_s = state.elapsed_s;
   m.latched = state.time_cost_latched;
   m.t_latched_s = std::numeric_limits<double>::infinity();
@@ -662,6 +732,12 @@ Decision Explorer::decideNext(const VehicleState& state) {
   out.dropped_no_path = d.no_path;
   out.dropped_no_return = d.no_return;
   out.dropped_out_of_time = d.out_of_time;
+  if (out.status == DecisionStatus::Ok && m.exploredNow(d)) {
+    out.status = DecisionStatus::Explored;
+    out.message = "explored: none of the " + std::to_string(d.others_valid) +
+                  " reachable candidates is worth flying to (gain per metre below gain.worth_fraction of a "
+                  "new-surface frame); fly home";
+  }
   for (const Scored& c : d.cands) {
     if (!c.valid) continue;
     RankedCandidate r;
@@ -670,7 +746,7 @@ Decision Explorer::decideNext(const VehicleState& state) {
     r.path_m = c.path.points_m;
     r.path_length_m = c.path_length_m;
     r.max_turn_rad = c.max_turn_rad;
-    r.gain = c.gain * (m.gain_model->isBaseline() ? 1.0 : m.config.gain.gain_scale);
+    r.gain = c.gain * m.gainScale();
     r.cost = c.cost;
     r.utility = c.utility;
     r.return_time_s = c.return_time_s;

@@ -48,8 +48,12 @@ struct ViewRecord {
   double leg_length_m = 0;           // length of the path to this view
   double global_uncertainty = 0;     // Eq. (19), after the flight to this view
   std::int64_t explored_voxels = 0;
-  double surface_observed_frac = 0;  // NaN when there is no ground truth
+  // Shares of the visible ground-truth surface (SurfaceTruth::visible) that the map holds occupied,
+  // and occupied with sigma_v <= 0.1 m; of every surface voxel (SurfaceTruth::all). NaN without
+  // a ground truth.
+  double surface_observed_frac = 0;
   double surface_good_frac = 0;
+  double surface_observed_all_frac = 0;
   double direction_change_deg = 0;   // between the legs in and out (0 = straight on)
   double gain = 0, cost = 0, utility = 0;
   double t_critical_s = 0;
@@ -59,6 +63,12 @@ struct ViewRecord {
   int candidates_sampled = 0;        // candidates on the hull
   int candidates_reachable = 0;      // with a path and within the return guarantee
   int predicted_frames = 0;          // frames whose gain was computed, over all candidates
+};
+
+// The ground truth of the coverage metrics (simulation; empty otherwise).
+struct SurfaceTruth {
+  std::vector<std::int64_t> visible;  // surface voxels some pose of the flight envelope can see
+  std::vector<std::int64_t> all;      // every voxel the mesh passes through, ground excluded
 };
 
 struct MissionResult {
@@ -97,8 +107,9 @@ enum class DecisionStatus {
   Ok,
   NoReturn,         // no clear return home can be planned from the vehicle's position
   InsideStructure,  // the vehicle's position lies in an occupied voxel of the map
+  Explored,         // no candidate is worth its motion (MissionOptions::stop_when_explored): go home
 };
-// "ok", "no_return", "inside_structure": the decision's "status" in JSON replies.
+// "ok", "no_return", "inside_structure", "explored": the decision's "status" in JSON replies.
 const char* decisionStatusName(DecisionStatus status);
 
 // One scored candidate of a decision, with its utility breakdown.
@@ -107,7 +118,7 @@ struct RankedCandidate {
   bool is_home = false;                  // the start (a candidate after t_critical)
   std::vector<Eigen::Vector3d> path_m;   // from the vehicle to the candidate
   double path_length_m = 0, max_turn_rad = 0;
-  double gain = 0;                       // scaled by gain.gain_scale (baselines: raw)
+  double gain = 0;                       // nats (balance gain_scale: times gain.gain_scale; baselines: raw)
   CostBreakdown cost;
   double utility = 0;
   double return_time_s = 0;              // from the candidate
@@ -129,10 +140,9 @@ class Explorer {
  public:
   // For replanning: a map as it stands and no sensor (run() then throws PlanningError).
   Explorer(const Config& config, VoxelGrid map, int threads = 0);
-  // `truth_voxels`: ground-truth surface voxels for coverage metrics (may be empty).
+  // `truth`: the ground-truth surface for the coverage metrics (may be empty).
   // `threads`: scoring threads (0 = all cores). ConfigError on an invalid configuration.
-  Explorer(const Config& config, SensorSource& sensor, std::vector<std::int64_t> truth_voxels = {},
-           int threads = 0);
+  Explorer(const Config& config, SensorSource& sensor, SurfaceTruth truth = {}, int threads = 0);
   ~Explorer();
 
   // Runs the whole mission. `progress` (optional) is called after every viewpoint.

@@ -22,6 +22,9 @@ struct MissionOptions {
   bool return_guarantee = true;           // MODEL 6 Decision: drop candidates that break t_max
   bool time_cost = true;                  // the time-dependent cost T(t)[...] of Eq. (17)
   bool stop_on_nonpositive_utility = false;  // true: end when no candidate's gain pays its cost
+  // End `explored` (and go home) when no candidate is worth flying to (GainOptions::worth_fraction;
+  // docs/model.md 20); false: fly every view (the paper).
+  bool stop_when_explored = true;
   double reserve_s = 30.0;                // t_reserve in t_critical = t_max - t_return - t_reserve - t_lead
   double lead_fraction = 0.2;             // t_lead = lead_fraction * t_max (MODEL 6: Eq. 18's ramp share)
   double landing_tolerance_m = 1.0;       // land when this close to the start
@@ -63,6 +66,9 @@ struct MissionOptions {
     v("time_cost", time_cost, "time-dependent cost of Eq. (17) after t_critical");
     v("stop_on_nonpositive_utility", stop_on_nonpositive_utility,
       "true: end the mission when no candidate has U > 0; false: fly to argmax U (paper Eq. 5)");
+    v("stop_when_explored", stop_when_explored,
+      "end 'explored' and fly home when no candidate's gain per metre reaches gain.worth_fraction of a "
+      "new-surface frame (false: fly every view, the paper)");
     v("reserve_s", reserve_s, "t_reserve kept on top of the return time");
     v("lead_fraction", lead_fraction,
       "t_lead = lead_fraction * time_limit_s: T(t) engages at t_max - t_return - t_reserve - t_lead");

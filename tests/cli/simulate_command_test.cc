@@ -32,8 +32,8 @@ std::vector<std::vector<std::string>> csv(const std::string& path) {
 
 double num(const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); }
 
-// Small but complete: 3 views, 32 px frames at 2 Hz, 30 candidates, 16 x 16 rays (gain scaled by
-// 16 to keep the default balance of 64 x 64 rays).
+// Small but complete: 3 views, 32 px frames at 2 Hz, 30 candidates, 16 x 16 rays (the default
+// balance does not depend on the ray count).
 const std::string kSmall =
     "--scene gz_house_1 --size 32 --frame-rate 2 --candidates 30 --rays 16 --seed 7 -q --config " + std::string(VANTAGE_TEST_DATA_DIR) + "/small_sim.yaml";
 

@@ -235,8 +235,14 @@ TEST(GainModel, VoxelCountsOncePerFrame) {
   EXPECT_NEAR(h.gainOf("expected_uncertainty"), one, 1e-9 * one);
   GainScratch scratch;
   h.gain.model = "expected_uncertainty";
-  auto model = makeGainModel(h.gain, h.camera, h.map);
-  EXPECT_NEAR(model->expectedGain(h.grid, {h.pose, h.pose}, scratch), 2 * one, 1e-9 * one);
+  // A path of two frames at the same pose: with sum_of_frames (MODEL 6 as printed) each frame
+  // counts the voxels again; with distinct_voxels (the default) the second frame adds nothing.
+  h.gain.path_gain = "sum_of_frames";
+  EXPECT_NEAR(makeGainModel(h.gain, h.camera, h.map)->expectedGain(h.grid, {h.pose, h.pose}, scratch), 2 * one,
+              1e-9 * one);
+  h.gain.path_gain = "distinct_voxels";
+  EXPECT_NEAR(makeGainModel(h.gain, h.camera, h.map)->expectedGain(h.grid, {h.pose, h.pose}, scratch), one,
+              1e-9 * one);
 }
 
 TEST(GainModel, OccupiedVoxelGainIsBestPairFusion) {

@@ -1,4 +1,4 @@
-# Small settings for fast end-to-end tests: 16 x 16 rays see 1/16 of what 64 x 64 rays see,
-# so the gain is scaled by 16 to keep the default balance between gain and cost (16 x 0.3).
+# Small settings for fast end-to-end tests. The default balance of gain and cost (gain.balance:
+# per_decision) does not depend on the number of rays, so 16 x 16 rays need no rescaling.
 gain:
-  gain_scale: 4.8
+  balance: per_decision

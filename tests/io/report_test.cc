@@ -78,6 +78,7 @@ ViewRecord record(int view, double u, std::int64_t explored, double path_m, doub
   v.explored_voxels = explored;
   v.surface_observed_frac = kNaN;
   v.surface_good_frac = 0.125 * view;
+  v.surface_observed_all_frac = 0.0625 * view;
   v.direction_change_deg = turn_deg;
   v.gain = 1000.0 * view;
   v.cost = 10.0 * view;
@@ -236,15 +237,16 @@ TEST(MissionReport, MetricsCsvHeaderIsExactAndRowsParseBack) {
   ASSERT_EQ(l.size(), 4u);
   EXPECT_EQ(l[0],
             "view,mission_time_s,decision_wall_s,decision_cpu_s,path_length_m,global_uncertainty,explored_voxels,"
-            "surface_observed_frac,surface_good_frac,direction_change_deg,gain,cost,utility,t_critical_s,"
+            "surface_observed_frac,surface_good_frac,surface_observed_all_frac,direction_change_deg,gain,cost,utility,"
+            "t_critical_s,"
             "return_time_s,margin_s,x_m,y_m,z_m,yaw_deg,pitch_deg,candidates_sampled,candidates_reachable,"
             "predicted_frames,time_cost_active");
   const std::vector<std::string> header = split(l[0], ',');
-  ASSERT_EQ(header.size(), 25u);
+  ASSERT_EQ(header.size(), 26u);
   for (int k = 0; k < 3; ++k) {
     const ViewRecord& v = r.views[k];
     const std::vector<std::string> f = split(l[k + 1], ',');
-    ASSERT_EQ(f.size(), 25u) << l[k + 1];
+    ASSERT_EQ(f.size(), 26u) << l[k + 1];
     auto col = [&](const std::string& name) -> const std::string& {
       return f[std::find(header.begin(), header.end(), name) - header.begin()];
     };
@@ -257,6 +259,7 @@ TEST(MissionReport, MetricsCsvHeaderIsExactAndRowsParseBack) {
     EXPECT_EQ(std::stoll(col("explored_voxels")), v.explored_voxels);
     EXPECT_EQ(col("surface_observed_frac"), "");  // NaN
     EXPECT_DOUBLE_EQ(std::stod(col("surface_good_frac")), v.surface_good_frac);
+    EXPECT_DOUBLE_EQ(std::stod(col("surface_observed_all_frac")), v.surface_observed_all_frac);
     if (k < 2)
       EXPECT_DOUBLE_EQ(std::stod(col("direction_change_deg")), v.direction_change_deg);
     else
