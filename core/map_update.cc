@@ -160,10 +160,10 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
     return true;
   };
   // The surface rule (MapOptions::protect_surface): a ray carves an occupied voxel that holds a
-  // surface estimate only when it passes through the voxel's inscribed ball and ends more than
-  // protect_distance beyond its centre.
+  // surface estimate only when it passes within s/4 of the voxel's centre and ends more than
+  // protect_distance from it.
   const bool protect = map_.protect_surface;
-  const float core_sq = static_cast<float>(0.25 * f.res * f.res);
+  const float core_sq = static_cast<float>(0.0625 * f.res * f.res);  // (s / 4)^2
   const float far_sq = static_cast<float>(map_.protectDistanceM() * map_.protectDistanceM());
   Eigen::Vector3f ray_end = o, ray_dir = Eigen::Vector3f::Zero();
   bool ray_has_end = false;

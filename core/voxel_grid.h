@@ -34,8 +34,8 @@ struct MapOptions {
   int max_views_per_voxel = 10;     // K (paper 3.5)
   double sigma_max_sq_m2 = 1e7;     // variance of an unknown voxel (paper 4.2)
   // The surface rule (docs/model.md, decision 19): a ray carves an occupied voxel holding a
-  // surface estimate only when it passes through the voxel's inscribed ball (within s/2 of its
-  // centre) and ends more than protectDistanceM() from it: a ray meeting a plane at an angle of
+  // surface estimate only when it passes within s/4 of the voxel's centre (through its core, not
+  // an edge or a corner) and ends more than protectDistanceM() from it: a ray meeting a plane at an angle of
   // at least grazing_angle_deg runs through the plane's voxels only within that distance of its
   // end. false: OctoMap's rule, every voxel on a ray is a miss.
   bool protect_surface = true;

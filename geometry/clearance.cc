@@ -10,7 +10,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kGrazeToleranceM = 1e-3;
-constexpr double kPaddingM = 2.0;
+constexpr int kPaddingVoxels = 4;  // 2 m at 0.5 m voxels
 
 // Felzenszwalb-Huttenlocher 1-D squared distance transform of f (n samples, +inf = no feature)
 // into d. v, z: scratch of n and n + 1 entries.
@@ -52,8 +52,9 @@ void distanceTransform1d(const double* f, int n, double* d, int* v, double* z) {
 
 ClearanceField::ClearanceField(const VoxelGrid& grid)
     : voxel_size_m_(grid.voxelSize()), h_(0.5 * grid.voxelSize()) {
-  // The lattice reaches kPaddingM beyond the grid so that distances stay exact just outside it.
-  const int pad = static_cast<int>(std::ceil(kPaddingM / h_));
+  // The lattice reaches kPaddingVoxels beyond the grid so that distances stay exact just outside
+  // it (in voxels, so that the field scales with the map).
+  const int pad = 2 * kPaddingVoxels;
   origin_ = grid.origin() - Eigen::Vector3d::Constant(pad * h_);
   lx_ = 2 * grid.nx() + 1 + 2 * pad;
   ly_ = 2 * grid.ny() + 1 + 2 * pad;

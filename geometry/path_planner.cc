@@ -158,6 +158,34 @@ std::string PathPlanner::pointProblem(const Eigen::Vector3d& p) const {
   return {};
 }
 
+std::optional<Eigen::Vector3d> PathPlanner::escapePoint(const Eigen::Vector3d& from) const {
+  const double d0 = clearance_.distanceM(from);
+  if (!(d0 > 0) || d0 >= clearance_m_) return std::nullopt;  // inside a voxel cube, or not the problem
+  auto otherwiseValid = [&](const Eigen::Vector3d& p) {
+    return bounds_.contains(p) && p.z() >= area_.min_altitude_m && p.z() <= area_.max_altitude_m &&
+           area_.containsXY(p.head<2>());
+  };
+  if (!otherwiseValid(from)) return std::nullopt;
+  const double h = step_m_;
+  Eigen::Vector3d g;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+    e[a] = h;
+    g[a] = clearance_.distanceM(from + e) - clearance_.distanceM(from - e);
+  }
+  if (!(g.norm() > 0)) return std::nullopt;
+  g.normalize();
+  for (double t = 0.5 * h; t <= 2.0 * clearance_m_; t += 0.5 * h) {
+    const Eigen::Vector3d q = from + t * g;
+    if (!otherwiseValid(q)) return std::nullopt;
+    if (clearance_.distanceM(q) < clearance_m_) continue;
+    if (!pointProblem(q).empty() || !clearance_.segmentClear(from, q, d0 - 2e-3, 0.5 * step_m_))  // 2 x the graze tolerance
+      return std::nullopt;
+    return q;
+  }
+  return std::nullopt;
+}
+
 bool PathPlanner::segmentValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   // Bounds and altitude band are convex: the end points decide. The polygon may be concave.
   if (!bounds_.contains(a) || !bounds_.contains(b)) return false;
@@ -180,6 +208,11 @@ PathResult PathPlanner::plan(const Eigen::Vector3d& from, const Eigen::Vector3d&
     return result;
   }
   if (std::string p = pointProblem(from); !p.empty()) {
+    if (const std::optional<Eigen::Vector3d> out = escapePoint(from)) {
+      PathResult rest = plan(*out, to);
+      if (rest.reachable) rest.path.points_m.insert(rest.path.points_m.begin(), from);
+      return rest;
+    }
     result.reason = "start " + describe(from) + " is not a valid position: " + p;
     return result;
   }
@@ -201,7 +234,8 @@ PathResult PathPlanner::plan(const Eigen::Vector3d& from, const Eigen::Vector3d&
     bounds.setHigh(a, bounds_.max_m[a]);
   }
   space->setBounds(bounds);
-  const std::uint_fast32_t sampler_seed = nonZero32(hashQuery(seed_, from, to));
+  // The query in units of the check step, so that a map scaled by a power of two is planned alike.
+  const std::uint_fast32_t sampler_seed = nonZero32(hashQuery(seed_, from / step_m_, to / step_m_));
   space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
     return std::make_shared<SeededSampler>(s, sampler_seed);
   });

@@ -3,6 +3,7 @@
 // clearance holds, else OMPL (RRTConnect + shortcutting, or RRT*) inside the flight area.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -32,7 +33,11 @@ class PathPlanner {
   // A path from `from` to `to` whose every point is at least clearance_m from every non-free
   // voxel cube, inside the flight area (altitude band and polygon) and the planning bounds.
   // Every returned path has been re-verified densely. Deterministic: the same planner, map and
-  // query give the same path (the OMPL sampler is seeded from the seed and the query).
+  // query give the same path (the OMPL sampler is seeded from the seed and the query). One
+  // exception to the clearance: a `from` that new data left closer than clearance_m to a surface
+  // (but valid otherwise) is left by a straight segment along the distance field's gradient whose
+  // clearance never falls below from's (less 2 mm), to the first point with the full clearance (at most two
+  // clearances away); the path then goes on from there.
   PathResult plan(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
 
   // The validity rules plan() uses, for callers and tests. Empty string = valid.
@@ -41,6 +46,9 @@ class PathPlanner {
   double checkStepM() const { return step_m_; }
 
  private:
+  // The escape point of plan(), if there is one.
+  std::optional<Eigen::Vector3d> escapePoint(const Eigen::Vector3d& from) const;
+
   const ClearanceField& clearance_;
   FlightArea area_;  // a copy (small)
   Box bounds_;  // planning bounds clipped to the altitude band

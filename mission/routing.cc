@@ -10,7 +10,7 @@ namespace vantage::mission {
 
 Box planningBounds(const Config& c) {
   Box b;
-  const double margin = c.hull.offset_m + c.candidates.clearance_m + 2.0;
+  const double margin = c.hull.offset_m + c.candidates.clearance_m + 4.0 * c.map.voxel_size_m;  // 2 m at 0.5 m
   b.min_m = c.mission.box.min_m - Eigen::Vector3d(margin, margin, 0.0);
   b.min_m.z() = std::min(0.0, c.mission.box.min_m.z());
   b.max_m = c.mission.box.max_m + Eigen::Vector3d::Constant(margin);

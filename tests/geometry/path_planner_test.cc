@@ -78,6 +78,34 @@ TEST(PathPlanner, BlockedStraightLineGoesAroundTheWall) {
   }
 }
 
+// A vehicle that new data left 0.7 m from the wall (clearance 1 m; the wall's face is x = 14.5)
+// backs away first: the path starts where it is, its first leg runs straight away from the wall
+// with a clearance that never falls below 0.7 m, and from the second point on every point keeps
+// the full metre. Inside the wall there is no way out.
+TEST(PathPlanner, AVehicleTooCloseToASurfaceBacksAwayFirst) {
+  const VoxelGrid g = wallMap();
+  const ClearanceField field(g);
+  const BruteDistance brute(g);
+  const FlightArea area;
+  const PathPlanner planner(field, area, g.box(), PathOptions{}, 1.0, 1);
+  const Eigen::Vector3d from(13.8, 5.25, 6.25), to(5, 5, 6);
+  ASSERT_NEAR(brute(from), 0.7, 1e-9);
+  ASSERT_FALSE(planner.pointProblem(from).empty());
+  const PathResult r = planner.plan(from, to);
+  ASSERT_TRUE(r.reachable) << r.reason << " field " << field.distanceM(from);
+  ASSERT_GE(r.path.points_m.size(), 3u);
+  EXPECT_EQ(r.path.points_m.front(), from);
+  const Eigen::Vector3d out = r.path.points_m[1];
+  EXPECT_LT(out.x(), from.x());                            // away from the wall
+  EXPECT_NEAR(out.y(), from.y(), 1e-9);                    // straight out, along the normal
+  EXPECT_LE((out - from).norm(), 2.0);                     // at most two clearances
+  for (int k = 0; k <= 100; ++k) EXPECT_GE(brute(from + (out - from) * (k / 100.0)), 0.7 - 1e-9);
+  Path rest;
+  rest.points_m.assign(r.path.points_m.begin() + 1, r.path.points_m.end());
+  expectSafe(rest, brute, 1.0, g.box(), area);
+  EXPECT_FALSE(planner.plan(Eigen::Vector3d(15.0, 5.25, 6.25), to).reachable);  // in the wall
+}
+
 TEST(PathPlanner, DeterministicForAGivenSeed) {
   const VoxelGrid g = wallMap();
   const ClearanceField field(g);

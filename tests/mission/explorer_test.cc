@@ -76,7 +76,7 @@ TEST(Explorer, ShortMissionReducesUncertaintyAndStaysClear) {
   // building's faces lie on voxel boundaries, so a point belongs to the voxel on either side of
   // its face (the map discretises the end point, which float rounding puts on one side): the
   // map holds the point when one of the two voxels 1 mm before and after it along the ray is
-  // occupied. With the surface rule (docs/model.md 19) the map holds 1245 of 1290 (96.5 %); the
+  // occupied. With the surface rule (docs/model.md 19) the map holds 1225 of 1242 (98.6 %); the
   // rest are points on the building's edges, where both voxels beside the face are crossed by
   // rays that pass the edge.
   const VoxelGrid& map = explorer.map();
@@ -105,7 +105,7 @@ TEST(Explorer, ShortMissionReducesUncertaintyAndStaysClear) {
   std::size_t held = 0;
   for (const auto& [a, b] : seen)
     held += map.state(a) == VoxelState::Occupied || map.state(b) == VoxelState::Occupied ? 1 : 0;
-  EXPECT_GE(static_cast<double>(held), 0.95 * static_cast<double>(seen.size())) << held << " of " << seen.size();
+  EXPECT_GE(static_cast<double>(held), 0.98 * static_cast<double>(seen.size())) << held << " of " << seen.size();
   const Box solid = building().solids[0];
   for (const auto& s : r.trajectory) {
     if (s.pose.position_m.z() < c.mission.min_altitude_m) continue;  // take-off and landing
@@ -118,10 +118,73 @@ TEST(Explorer, ShortMissionReducesUncertaintyAndStaysClear) {
   EXPECT_LT((r.plan.waypoints.back().position_m - c.mission.start_m).norm(), 1e-9);
 }
 
+// The default balance (gain.balance: per_decision) has no length or gain scale of its own: the
+// same building 4 times larger, explored with every length of the configuration 4 times larger
+// (voxels, range, hull, clearance, speed, frame spacing; sigma_max^2 16 times, so that every
+// gain, a logarithm of a ratio of variances, is the same), flies the same views 4 times farther
+// out. A factor of 2^2 scales every double exactly. The paper's form (gain_scale: w_d d against
+// a fixed turn weight and gains in nats) chooses other views at the larger scale.
+Config scaledConfig(Config c, double k) {
+  c.mission.box.min_m *= k;
+  c.mission.box.max_m *= k;
+  c.mission.start_m *= k;
+  c.mission.cruise_speed_mps *= k;
+  c.mission.landing_tolerance_m *= k;
+  c.mission.min_altitude_m *= k;
+  c.mission.max_altitude_m *= k;
+  c.map.voxel_size_m *= k;
+  c.map.sigma_max_sq_m2 *= k * k;
+  c.camera.max_range_m *= k;
+  c.hull.offset_m *= k;
+  c.hull.alpha_m *= k;
+  c.hull.refine_tolerance_m *= k;
+  c.candidates.clearance_m *= k;
+  c.gain.frame_spacing_m *= k;
+  c.gain.proximity_max_distance_m *= k;
+  return c;
+}
+SyntheticScene scaledBuilding(double k) {
+  SyntheticScene s = building();
+  for (Box& b : s.solids) {
+    b.min_m *= k;
+    b.max_m *= k;
+  }
+  return s;
+}
+std::vector<Eigen::Vector3d> viewsOf(const Config& c, const SyntheticScene& scene) {
+  SyntheticSensor sensor(scene, c.camera);
+  Explorer e(c, sensor, {}, 2);
+  std::vector<Eigen::Vector3d> views;
+  for (const ViewRecord& v : e.run().views) views.push_back(v.pose.position_m);
+  return views;
+}
+
+TEST(Explorer, TheDefaultBalanceChoosesTheSameViewsOnABuildingFourTimesLarger) {
+  Config c = smallConfig();
+  c.mission.max_views = 4;
+  c.mission.stop_when_explored = false;
+  const std::vector<Eigen::Vector3d> small = viewsOf(c, building());
+  const std::vector<Eigen::Vector3d> large = viewsOf(scaledConfig(c, 4.0), scaledBuilding(4.0));
+  ASSERT_EQ(small.size(), 4u);
+  ASSERT_EQ(large.size(), small.size());
+  for (std::size_t i = 0; i < small.size(); ++i)
+    EXPECT_LT((large[i] - 4.0 * small[i]).norm(), 1e-6 * large[i].norm()) << "view " << i + 1;
+  Config paper = c;
+  paper.gain.balance = "gain_scale";
+  const std::vector<Eigen::Vector3d> small_p = viewsOf(paper, building());
+  const std::vector<Eigen::Vector3d> large_p = viewsOf(scaledConfig(paper, 4.0), scaledBuilding(4.0));
+  bool differs = small_p.size() != large_p.size();
+  for (std::size_t i = 0; i < small_p.size() && !differs; ++i)
+    differs = (large_p[i] - 4.0 * small_p[i]).norm() > 1e-3 * large_p[i].norm();
+  EXPECT_TRUE(differs);
+}
+
 TEST(Explorer, WithoutTheUtilityStopEveryViewIsFlown) {
   Config c = smallConfig();
   c.mission.max_views = 6;
   ASSERT_FALSE(c.mission.stop_on_nonpositive_utility);  // the default: Eq. (5), always argmax U
+  c.mission.stop_when_explored = false;
+  c.gain.balance = "gain_scale";       // the paper's form, U = s I - cost
   c.cost.distance_weight_per_m = 1e9;  // every candidate's utility is negative
   SyntheticSensor sensor(building(), c.camera);
   const MissionResult r = Explorer(c, sensor, {}, 2).run();
@@ -130,9 +193,33 @@ TEST(Explorer, WithoutTheUtilityStopEveryViewIsFlown) {
   EXPECT_TRUE(r.landed);
 }
 
+// The explored stop (docs/model.md 20): once no candidate's gain per metre of path reaches
+// gain.worth_fraction of a new-surface frame, the mission ends `explored`, flies home and lands,
+// well before the view budget on this small building; the last decision, made again from where
+// the vehicle was, says so; without the stop every view of the budget is flown.
+TEST(Explorer, TheMissionEndsExploredWhenNoCandidateIsWorthFlyingTo) {
+  Config c = smallConfig();
+  c.mission.max_views = 30;
+  SyntheticSensor sensor(building(), c.camera);
+  Explorer e(c, sensor, {}, 2);
+  const MissionResult r = e.run();
+  EXPECT_EQ(r.status, MissionStatus::Explored) << r.reason;
+  EXPECT_LT(r.views.size(), 30u);
+  EXPECT_GE(r.views.size(), 2u);
+  EXPECT_TRUE(r.landed);
+  EXPECT_NE(r.reason.find("worth"), std::string::npos) << r.reason;
+  Config all = c;
+  all.mission.stop_when_explored = false;
+  SyntheticSensor sensor_all(building(), all.camera);
+  const MissionResult r_all = Explorer(all, sensor_all, {}, 2).run();
+  EXPECT_EQ(r_all.status, MissionStatus::ViewBudget) << r_all.reason;
+  EXPECT_EQ(r_all.views.size(), 30u);
+}
+
 TEST(Explorer, TheUtilityStopEndsWhenNoCandidatePaysItsCost) {
   Config c = smallConfig();
   c.mission.stop_on_nonpositive_utility = true;
+  c.gain.balance = "gain_scale";       // the paper's form, U = s I - cost
   c.cost.distance_weight_per_m = 1e9;  // a metre costs more than any view can gain
   SyntheticSensor sensor(building(), c.camera);
   const MissionResult r = Explorer(c, sensor, {}, 2).run();
