@@ -30,7 +30,8 @@ Command addNextCommand(CLI::App& app) {
       "  {\"position_m\": [x, y, z], \"elapsed_s\": t, \"direction_of_motion\": [dx, dy, dz],\n"
       "   \"time_cost_active\": false}\n"
       "(direction_of_motion optional, zero = hovering; time_cost_active optional: pass the last\n"
-      "reply's value to keep T(t) latched). Exit 4 with the reason when no return home can be\n"
+      "reply's value to keep T(t) latched). status explored (exit 0): no candidate is worth\n"
+      "flying to, fly home. Exit 4 with the reason when no return home can be\n"
       "planned from the state or the state lies inside a structure. With --out, the remaining\n"
       "mission (the chosen views, return, landing) in every waypoint format plus plan.json.");
   sub->add_option("--map", flags->map, "map stem or file (MAP.ot + MAP.vmap)")->required();

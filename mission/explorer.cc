@@ -383,7 +383,6 @@ struct Explorer::Impl {
     }
   }
 
-
   // One decision from the current state: hull, candidates, paths, scores (nothing is flown).
   struct Decide {
     DecisionStatus status = DecisionStatus::Ok;
@@ -394,7 +393,7 @@ struct Explorer::Impl {
     bool time_cost_active = false;
     std::vector<Scored> cands;
     int sampled = 0, best = -1, reachable = 0, out_of_time = 0, no_path = 0, no_return = 0, frames = 0;
-    int worthy = 0;        // valid candidates other than the start that pay for their motion
+    int worthy = 0;        // valid candidates other than the start worth flying to (countWorthy)
     int others_valid = 0;  // valid candidates other than the start
     double best_gain = 0;
   };
@@ -462,9 +461,14 @@ struct Explorer::Impl {
     return d;
   }
 
-  // MissionOptions::stop_when_explored: candidates remain but none pays for its motion.
+  // MissionOptions::stop_when_explored: candidates remain but none is worth flying to.
   bool exploredNow(const Decide& d) const {
     return config.mission.stop_when_explored && !gain_model->isBaseline() && d.others_valid > 0 && d.worthy == 0;
+  }
+  static std::string exploredMessage(const Decide& d) {
+    return "explored: none of the " + std::to_string(d.others_valid) +
+           " reachable candidates is worth flying to (gain per metre below gain.worth_fraction of a "
+           "new-surface frame)";
   }
 
   MissionResult run(const std::function<void(const Progress&)>& progress) {
@@ -528,9 +532,7 @@ struct Explorer::Impl {
       const int best = d.best;
       if (exploredNow(d)) {  // what is left is not worth the flight
         status = MissionStatus::Explored;
-        reason = "explored: none of the " + std::to_string(d.others_valid) +
-                 " reachable candidates is worth flying to (gain per metre below gain.worth_fraction of a "
-                 "new-surface frame); returned home and landed";
+        reason = exploredMessage(d) + "; returned home and landed";
         break;
       }
       if (best < 0) {
@@ -734,9 +736,7 @@ Decision Explorer::decideNext(const VehicleState& state) {
   out.dropped_out_of_time = d.out_of_time;
   if (out.status == DecisionStatus::Ok && m.exploredNow(d)) {
     out.status = DecisionStatus::Explored;
-    out.message = "explored: none of the " + std::to_string(d.others_valid) +
-                  " reachable candidates is worth flying to (gain per metre below gain.worth_fraction of a "
-                  "new-surface frame); fly home";
+    out.message = Impl::exploredMessage(d) + "; fly home";
   }
   for (const Scored& c : d.cands) {
     if (!c.valid) continue;
