@@ -25,7 +25,10 @@ for scene in $scenes; do
   for scale in $scales; do
     dir="$out/$scene/scale_$scale"
     mkdir -p "$dir"
-    printf 'gain:\n  gain_scale: %s\n' "$scale" > "$dir/mission.yaml"
+    # The paper's form of the balance and of the map update, as in the 2026-12-13 sweep
+    # (docs/model.md, decisions 19 and 20).
+    printf 'gain:\n  balance: gain_scale\n  path_gain: sum_of_frames\n  gain_scale: %s\ncost:\n  turn_includes_view_legs: false\nmap:\n  protect_surface: false\n' \
+      "$scale" > "$dir/mission.yaml"
     "$vantage" compare --scene "$scene" --config "$dir/mission.yaml" --methods expected_uncertainty \
       --starts "$starts" --views "$views" "${extra[@]}" --out "$dir" > "$dir/compare.log" 2>&1
     # | method | runs | time mean | time std | uncertainty | explored | path | share |
