@@ -258,6 +258,33 @@ TEST(Explorer, AnAllFreeMapHasNoCandidatesOnAnyThreadCount) {
   }
 }
 
+// A map that knows everything: the building's voxels occupied with a covariance of 1 mm^2 and
+// a stored view, every other voxel free. No frame can improve on that (the CI fusion keeps the
+// better input, decision 17), so no candidate is worth flying to: the decision, as `next` gives
+// it, is `explored`, with the candidates still ranked.
+TEST(Explorer, ADecisionOnAFullyKnownMapSaysExplored) {
+  const Config c = smallConfig();
+  VoxelGrid map(c.mission.box, c.map);
+  const Box solid = building().solids[0];
+  for (std::int64_t i = 0; i < map.size(); ++i) {
+    const Eigen::Vector3d p = map.center(i);
+    const bool inside = (p.array() > solid.min_m.array()).all() && (p.array() < solid.max_m.array()).all();
+    map.setLogOdds(i, inside || map.isGround(i) ? logit(c.map.clamp_max) : logit(c.map.clamp_min));
+    if (!inside && !map.isGround(i)) continue;
+    const std::int32_t slot = map.ensureSlot(i);
+    map.setCovariance(slot, 1e-6 * Eigen::Matrix3d::Identity());
+    map.addView(slot, (p + Eigen::Vector3d(0, -8, 8)).cast<float>());
+  }
+  Explorer e(c, std::move(map), 2);
+  VehicleState state;
+  state.position_m = Eigen::Vector3d(0, -10.5, 6);
+  const Decision d = e.decideNext(state);
+  EXPECT_EQ(d.status, DecisionStatus::Explored) << d.message;
+  EXPECT_STREQ(decisionStatusName(d.status), "explored");
+  EXPECT_NE(d.message.find("worth"), std::string::npos) << d.message;
+  EXPECT_FALSE(d.ranked.empty());
+}
+
 // The small scene with a view budget that never binds: time ends the mission.
 Config timeLimited(double limit_s) {
   Config c = smallConfig();
