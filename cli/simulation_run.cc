@@ -59,12 +59,13 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
   io::writeConfig(config, out_dir + "/run.yaml");
   writeSceneJson(scene, out_dir + "/scene.json");
   const VoxelGrid truth_grid(config.mission.box, config.map);
-  mission::SurfaceTruth truth;
-  truth.all = io::groundTruthSurfaceVoxels(scene.mesh, truth_grid);
   if (progress) std::fprintf(stderr, "%sground truth: the surface a camera of the flight envelope can see ...\n", label.c_str());
   io::VisibleSurfaceOptions visible;
   visible.threads = threads;
-  truth.visible = io::visibleSurfaceVoxels(scene.mesh, truth_grid, config, visible).voxels;
+  io::VisibleSurface seen = io::visibleSurfaceVoxels(scene.mesh, truth_grid, config, visible);
+  mission::SurfaceTruth truth;
+  truth.all = std::move(seen.truth);
+  truth.visible = std::move(seen.voxels);
   mission::Explorer explorer(config, sensor, std::move(truth), threads);
 
   const bool tty = ::isatty(STDERR_FILENO);

@@ -144,6 +144,14 @@ PathPlanner::PathPlanner(const ClearanceField& clearance, const FlightArea& area
 }
 
 std::string PathPlanner::pointProblem(const Eigen::Vector3d& p) const {
+  if (std::string where = placeProblem(p); !where.empty()) return where;
+  const double d = clearance_.distanceM(p);
+  if (!(d >= clearance_m_))
+    return "its clearance " + formatValue(d) + " m is below " + formatValue(clearance_m_) + " m";
+  return {};
+}
+
+std::string PathPlanner::placeProblem(const Eigen::Vector3d& p) const {
   if (!p.allFinite()) return "it is not a finite point";
   if (p.z() < area_.min_altitude_m || p.z() > area_.max_altitude_m)
     return "its altitude " + formatValue(p.z()) + " m is outside the flight band " +
@@ -152,19 +160,13 @@ std::string PathPlanner::pointProblem(const Eigen::Vector3d& p) const {
   if (!bounds_.contains(p))
     return "it is outside the planning bounds " + formatValue(bounds_.min_m) + " .. " +
            formatValue(bounds_.max_m);
-  const double d = clearance_.distanceM(p);
-  if (!(d >= clearance_m_))
-    return "its clearance " + formatValue(d) + " m is below " + formatValue(clearance_m_) + " m";
   return {};
 }
 
 std::optional<Eigen::Vector3d> PathPlanner::escapePoint(const Eigen::Vector3d& from) const {
   const double d0 = clearance_.distanceM(from);
   if (!(d0 > 0) || d0 >= clearance_m_) return std::nullopt;  // inside a voxel cube, or not the problem
-  auto otherwiseValid = [&](const Eigen::Vector3d& p) {
-    return bounds_.contains(p) && p.z() >= area_.min_altitude_m && p.z() <= area_.max_altitude_m &&
-           area_.containsXY(p.head<2>());
-  };
+  auto otherwiseValid = [&](const Eigen::Vector3d& p) { return placeProblem(p).empty(); };
   if (!otherwiseValid(from)) return std::nullopt;
   const double h = step_m_;
   Eigen::Vector3d g;

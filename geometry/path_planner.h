@@ -46,6 +46,8 @@ class PathPlanner {
   double checkStepM() const { return step_m_; }
 
  private:
+  // pointProblem without the clearance: finite, in the flight band, the polygon and the bounds.
+  std::string placeProblem(const Eigen::Vector3d& p) const;
   // The escape point of plan(), if there is one.
   std::optional<Eigen::Vector3d> escapePoint(const Eigen::Vector3d& from) const;
 

@@ -125,19 +125,25 @@ VoxelBits renderAll(const DepthRenderer& renderer, const std::vector<Pose>& pose
   return std::move(seen[0]);
 }
 
-}  // namespace
-
-VoxelGrid groundTruthMap(const TriangleMesh& mesh, const Box& box, const MapOptions& map_options) {
-  VoxelGrid grid(box, map_options);
+// groundTruthMap with the surface voxels already known (`grid` is over their box and options).
+VoxelGrid fullyObservedMap(VoxelGrid grid, const std::vector<std::int64_t>& surface_voxels) {
   const float occupied = grid.occupiedThresholdLogOdds() + 2.0f;
   const float free_l = grid.occupiedThresholdLogOdds() - 2.0f;
   for (std::int64_t i = 0; i < grid.size(); ++i) grid.setLogOdds(i, free_l);
-  for (std::int64_t i : groundTruthSurfaceVoxels(mesh, grid)) grid.setLogOdds(i, occupied);
+  for (std::int64_t i : surface_voxels) grid.setLogOdds(i, occupied);
   const int ground = grid.groundLayer();
   if (ground >= 0 && ground < grid.nz())
     for (int iy = 0; iy < grid.ny(); ++iy)
       for (int ix = 0; ix < grid.nx(); ++ix) grid.setLogOdds(grid.index(ix, iy, ground), occupied);
   return grid;
+}
+
+}  // namespace
+
+VoxelGrid groundTruthMap(const TriangleMesh& mesh, const Box& box, const MapOptions& map_options) {
+  VoxelGrid grid(box, map_options);
+  const std::vector<std::int64_t> surface = groundTruthSurfaceVoxels(mesh, grid);
+  return fullyObservedMap(std::move(grid), surface);
 }
 
 void VisibleSurfaceOptions::validate() const {
@@ -157,10 +163,10 @@ VisibleSurface visibleSurfaceVoxels(const TriangleMesh& mesh, const VoxelGrid& g
   options.validate();
   config.validate();
   VisibleSurface out;
-  const std::vector<std::int64_t> truth = groundTruthSurfaceVoxels(mesh, grid);
-  out.truth_voxels = static_cast<std::int64_t>(truth.size());
+  out.truth = groundTruthSurfaceVoxels(mesh, grid);
+  out.truth_voxels = static_cast<std::int64_t>(out.truth.size());
 
-  const VoxelGrid truth_map = groundTruthMap(mesh, grid.box(), grid.options());
+  const VoxelGrid truth_map = fullyObservedMap(VoxelGrid(grid.box(), grid.options()), out.truth);
   const geometry::Hull hull = geometry::buildHull(truth_map, config.hull);
   out.hull_area_m2 = hull.areaM2();
   const std::vector<Pose> poses = envelopePoses(hull, truth_map, config, options);
@@ -174,7 +180,7 @@ VisibleSurface visibleSurfaceVoxels(const TriangleMesh& mesh, const VoxelGrid& g
                                            static_cast<int>(poses.size())));
   const DepthRenderer renderer(mesh, true);
   const VoxelBits seen = renderAll(renderer, poses, grid, camera, out.size_px, threads);
-  for (std::int64_t i : truth)
+  for (std::int64_t i : out.truth)
     if (seen.test(i)) out.voxels.push_back(i);
   return out;
 }

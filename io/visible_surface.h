@@ -34,7 +34,8 @@ struct VisibleSurfaceOptions {
 
 struct VisibleSurface {
   std::vector<std::int64_t> voxels;  // sorted unique subset of the truth voxels seen from some pose
-  std::int64_t truth_voxels = 0;     // size of the truth set (groundTruthSurfaceVoxels)
+  std::vector<std::int64_t> truth;   // the truth set (groundTruthSurfaceVoxels), sorted unique
+  std::int64_t truth_voxels = 0;     // its size
   int viewpoints = 0;                // poses rendered
   int size_px = 0;                   // frame size used
   double hull_area_m2 = 0;           // the whole hull, usable or not
