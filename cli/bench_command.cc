@@ -155,7 +155,7 @@ Command addBenchCommand(CLI::App& app) {
               c.mission.max_views = args->decisions;
               c.mission.time_cost = false;
               c.mission.return_guarantee = false;
-              c.mission.time_limit_s = 1e6;
+              c.mission.time_limit_s = mission::MissionOptions::kMaxTimeS;  // no limit: the longest allowed
               c.camera.render_image_size_px = 128;
               c.camera.frame_rate_hz = 4;
               const std::string dir = "/tmp/vantage-bench-" + std::to_string(::getpid());

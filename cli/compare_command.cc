@@ -47,7 +47,8 @@ Command addCompareCommand(CLI::App& app) {
             base.mission.return_guarantee = false;  // the paper's comparison runs without it
             base.mission.stop_on_nonpositive_utility = false;  // every run flies its N views
             base.mission.stop_when_explored = false;
-            if (!args->sim.time_limit_s) base.mission.time_limit_s = 1e6;
+            if (!args->sim.time_limit_s)  // no time limit: the longest a mission may be
+              base.mission.time_limit_s = mission::MissionOptions::kMaxTimeS;
 
             std::vector<std::string> methods;
             std::stringstream list(args->methods);

@@ -21,8 +21,9 @@ Command addConfigCommand(CLI::App& app) {
                               "Write the full default mission file to standard output");
   auto* check = sub->add_option("--check", args->check,
                                 "Validate a mission file ('-' reads standard input) as plan reads it, its "
-                                "flight area file and the operator checks included; exit 0 if valid, 2 "
-                                "with file:line and the rule broken, 3 for an unreadable area file");
+                                "home, flight area file and the operator checks included; exit 0 if "
+                                "valid, 2 with file:line and the rule broken, 3 for an unreadable area "
+                                "file");
   print->excludes(check);
   sub->callback([sub, print, check] {
     if (print->count() == 0 && check->count() == 0)
@@ -34,7 +35,8 @@ Command addConfigCommand(CLI::App& app) {
               std::cout << io::configToYaml(mission::Config{}, true);
               return 0;
             }
-            loadMission(args->check);  // the file, its flight area and the operator checks
+            // As plan reads it: the home, the flight area and the operator checks.
+            loadMission(args->check, std::nullopt, "for plan");
             std::cout << (args->check == "-" ? std::string("<stdin>") : args->check) << ": ok\n";
             return 0;
           }};

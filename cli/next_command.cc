@@ -33,13 +33,17 @@ Command addNextCommand(CLI::App& app) {
       "reply's value to keep T(t) latched). status explored (exit 0): no candidate is worth\n"
       "flying to, fly home. Exit 4 with the reason when no return home can be\n"
       "planned from the state or the state lies inside a structure. With --out, the remaining\n"
-      "mission (the chosen views, return, landing) in every waypoint format plus plan.json.");
-  sub->add_option("--map", flags->map, "map stem or file (MAP.ot + MAP.vmap)")->required();
+      "mission (the chosen views, return, landing) in every waypoint format plus plan.json,\n"
+      "replacing the folder's previous set as a whole.\n"
+      "The map is read without a lock: MAP.vmap is always one whole checkpoint of the writer\n"
+      "(integrate, session). The checkpoint before it is MAP.prev.vmap: --map MAP.prev reads it.");
+  sub->add_option("--map", flags->map, "map stem or file (MAP.vmap)")->required();
   sub->add_option("--state", flags->state, "vehicle state JSON file (\"-\" = standard input)")
       ->required();
   sub->add_option(
       "--mission", flags->mission_file,
-      "mission file (YAML): start, time limit, costs, flight area (the box is the map's)");
+      "mission file (YAML): start, time limit, costs, flight area (the box is the map's); with "
+      "--out it must give home:");
   sub->add_option("--count", flags->count, "number of viewpoints K")->capture_default_str();
   sub->add_option("--out", flags->out, "folder for the updated remaining mission");
   sub->add_option("--threads", flags->threads, "scoring threads (default: all cores)");
@@ -47,7 +51,9 @@ Command addNextCommand(CLI::App& app) {
   command.app = sub;
   command.run = [flags]() {
     if (flags->count < 1) failOption("--count", static_cast<double>(flags->count), "must be >= 1");
-    const MissionSetup setup = loadMission(flags->mission_file);
+    // --out writes waypoints in WGS84: then the mission file must give its home point.
+    const MissionSetup setup =
+        loadMission(flags->mission_file, std::nullopt, flags->out.empty() ? "" : "for next --out");
     if (!mapExists(flags->map))
       throw InputError(flags->map +
                        ": no such map (no .ot or .vmap): create one with 'vantage integrate'");

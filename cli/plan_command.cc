@@ -176,7 +176,8 @@ Command addPlanCommand(CLI::App& app) {
       "Writes every waypoint format (see 'vantage export'), plan.json and run.yaml into --out.");
   sub->add_option(
       "--mission", flags->mission_file,
-      "mission file (YAML, see 'vantage config --print-defaults'); default: the defaults");
+      "mission file (YAML, see 'vantage config --print-defaults'); required: it must give home: "
+      "(latitude_deg, longitude_deg, altitude_amsl_m), the start point's WGS84 position");
   sub->add_option(
       "--prior", flags->prior,
       "what is known of the structure: a mesh (PLY/OBJ/STL/glTF or a bundled scene name), an "
@@ -197,7 +198,7 @@ Command addPlanCommand(CLI::App& app) {
   sub->add_option("--prior-offset", flags->prior_offset,
                   "E,N,H metres added to the prior's coordinates before --prior-utm (the offset a "
                   "photogrammetry export stores beside a shifted model)");
-  sub->add_option("--out", flags->out, "output folder (created; files are replaced atomically)")
+  sub->add_option("--out", flags->out, "output folder (created; replaced as a whole set: a failure leaves the previous set)")
       ->required();
   sub->add_option("--views", flags->views, "viewpoint budget (mission.max_views)");
   sub->add_option("--firmware", flags->firmware,
@@ -245,7 +246,7 @@ Command addPlanCommand(CLI::App& app) {
         return scene->default_box;
       };
     }
-    MissionSetup setup = loadMission(flags->mission_file, prior);
+    MissionSetup setup = loadMission(flags->mission_file, prior, "for plan");
     if (flags->views) {
       setup.config.mission.max_views = *flags->views;
       setup.config.validate();

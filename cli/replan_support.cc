@@ -18,6 +18,7 @@
 #include "io/frame_io.h"
 #include "io/geodetic.h"
 #include "io/map_io.h"
+#include "io/output_folder.h"
 #include "io/pcd_io.h"
 #include "io/plan_io.h"
 #include "mission/routing.h"
@@ -60,18 +61,29 @@ void checkMission(const MissionSetup& s) {
   }
 }
 
-MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box) {
-  return loadMission(path, PriorBox([&](mission::Config&, bool&) { return prior_box; }));
+MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box,
+                         const std::string& geo_use) {
+  return loadMission(path, PriorBox([&](mission::Config&, bool&) { return prior_box; }), geo_use);
 }
 
-MissionSetup loadMission(const std::string& path, const PriorBox& prior) {
+MissionSetup loadMission(const std::string& path, const PriorBox& prior,
+                         const std::string& geo_use) {
   MissionSetup s;
   std::string text;
   const std::string name = path == "-" ? "<stdin>" : path;
   bool start_given = false;
+  if (path.empty() && !geo_use.empty()) io::requireHome({}, "", "", geo_use);  // no file: no home
   if (!path.empty()) {
     text = io::readFile(path);
     const auto keys = io::overlayConfig(s.config, text, name);
+    // Geo-referenced output, or a flight area in lat/lon, with the example home would be wrong
+    // silently: the file must give its home (before a prior is read or placed with it).
+    if (!geo_use.empty()) io::requireHome(keys, text, name, geo_use);
+    const mission::AreaOptions& area_set = s.config.area;
+    if (!area_set.polygon_file.empty() || !area_set.polygon_latlon.empty())
+      io::requireHome(keys, text, name,
+                      std::string("with a flight area (area.") +
+                          (area_set.polygon_file.empty() ? "polygon_latlon" : "polygon_file") + ")");
     s.box_given = keys.count("mission.box_min_m") + keys.count("mission.box_max_m") > 0;
     start_given = keys.count("mission.start_m") > 0;
     // A relative flight area file is beside the mission file, wherever vantage runs from (made
@@ -126,8 +138,7 @@ MissionSetup loadMission(const std::string& path, const PriorBox& prior) {
 }
 
 bool mapExists(const std::string& map_path) {
-  const std::string stem = io::mapStem(map_path);
-  return fileExists(stem + ".ot") || fileExists(stem + ".vmap");
+  return io::mapFileExists(map_path) || fileExists(io::previousMapStem(map_path) + ".vmap");
 }
 
 VoxelGrid openMap(const std::string& map_path, const MissionSetup& setup, bool have_mission,
@@ -197,45 +208,6 @@ void checkFrameNearBox(const FrameInput& frame, const Box& box) {
     throw InputError(frame.file + ": the sensor origin " + vec3Text(o) + " is " + formatValue(d) +
                      " m from the box, beyond the max range " + formatValue(frame.max_range_m()) +
                      " m: a frame from far outside the box (wrong pose or wrong map?)");
-}
-
-mission::VehicleState parseState(const nlohmann::json& j, const std::string& origin) {
-  if (!j.is_object()) throw InputError(origin + ": the state must be a JSON object");
-  auto vec = [&](const char* key, bool required, const Eigen::Vector3d& fallback) {
-    if (!j.contains(key)) {
-      if (required) throw InputError(origin + ": field \"" + key + "\" is missing");
-      return fallback;
-    }
-    const auto& v = j.at(key);
-    if (!v.is_array() || v.size() != 3)
-      throw InputError(origin + ": field \"" + key + "\" must be a list of three numbers");
-    Eigen::Vector3d out;
-    for (int a = 0; a < 3; ++a) {
-      if (!v[a].is_number())  // NaN is written as null by JSON writers
-        throw InputError(origin + ": field \"" + key + "\" must hold three finite numbers (got " +
-                         v.dump() + ")");
-      out[a] = v[a].get<double>();
-    }
-    if (!out.allFinite())
-      throw InputError(origin + ": field \"" + key + "\" must hold three finite numbers");
-    return out;
-  };
-  mission::VehicleState s;
-  s.position_m = vec("position_m", true, Eigen::Vector3d::Zero());
-  s.direction_of_motion = vec("direction_of_motion", false, Eigen::Vector3d::Zero());
-  if (!j.contains("elapsed_s")) throw InputError(origin + ": field \"elapsed_s\" is missing");
-  const auto& e = j.at("elapsed_s");
-  if (!e.is_number() || !std::isfinite(e.get<double>()) || e.get<double>() < 0)
-    throw InputError(origin + ": field \"elapsed_s\" must be a finite number >= 0 (got " +
-                     e.dump() + ")");
-  s.elapsed_s = e.get<double>();
-  if (j.contains("time_cost_active")) {
-    if (!j.at("time_cost_active").is_boolean())
-      throw InputError(origin + ": field \"time_cost_active\" must be true or false (got " +
-                       j.at("time_cost_active").dump() + ")");
-    s.time_cost_latched = j.at("time_cost_active").get<bool>();
-  }
-  return s;
 }
 
 mission::Config configForMap(const MissionSetup& setup, const VoxelGrid& map) {
@@ -333,10 +305,11 @@ std::vector<Eigen::Vector2d> geofenceFor(const mission::Config& config,
 
 void writePlanOutputs(const mission::MissionPlan& plan, const mission::Config& config,
                       const std::string& dir, io::Firmware firmware) {
-  io::makeDirectories(dir);
-  io::exportAll(plan, dir, firmware);
-  io::savePlan(plan, dir);
-  io::writeConfig(config, dir + "/run.yaml");
+  io::OutputFolder out(dir);  // the whole set, or the previous one
+  io::exportAll(plan, out.path(), firmware);
+  io::savePlan(plan, out.path());
+  io::writeConfig(config, out.path() + "/run.yaml");
+  out.commit();
 }
 
 }  // namespace vantage::cli

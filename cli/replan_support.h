@@ -13,6 +13,7 @@
 #include "core/box.h"
 #include "core/frame.h"
 #include "core/voxel_grid.h"
+#include "cli/session_protocol.h"
 #include "io/export_common.h"
 #include "mission/config.h"
 #include "mission/explorer.h"
@@ -32,18 +33,23 @@ struct MissionSetup {
 // `prior_box` when given (and then, when the file sets no start, the default start south of it).
 // Validated, then the operator checks: ConfigError for a self-intersecting polygon, a box below
 // ground (box_max_m z <= 0), a time limit shorter than take-off and landing (2 * min_altitude_m /
-// cruise_speed_mps + reserve_s), a home (start) outside the flight area.
-MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box = {});
+// cruise_speed_mps + reserve_s), a home (start) outside the flight area. `geo_use` ("for plan")
+// names a command whose output is geo-referenced: then the file must give home: (io::requireHome;
+// no file: ConfigError), else ("") the example home may stand in. A flight area needs home: always.
+MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box = {},
+                         const std::string& geo_use = "");
 // The same with the prior's box from `prior`, called once the file is read (before any default
 // box or start): it sees the file's home and start (start_given: the file set mission.start_m)
 // and may fix the start itself, setting start_given (a georeferenced prior starts at home).
 using PriorBox = std::function<std::optional<Box>(mission::Config& config, bool& start_given)>;
-MissionSetup loadMission(const std::string& path, const PriorBox& prior);
+MissionSetup loadMission(const std::string& path, const PriorBox& prior,
+                         const std::string& geo_use = "");
 
 // The operator checks of loadMission on an already resolved setup (ConfigError).
 void checkMission(const MissionSetup& setup);
 
-// True when the map stem's .ot or .vmap exists.
+// True when the map stem's .vmap or .ot exists, or its previous checkpoint <stem>.prev.vmap (then
+// loading fails with a message naming it rather than a new map replacing it).
 bool mapExists(const std::string& map_path);
 
 // The map at `map_path` when it exists (loadMap: InputError for a truncated or foreign file),
@@ -68,10 +74,6 @@ FrameInput readFrameInput(const std::string& path);
 FrameInput readDepthInput(const std::string& json_path, const std::string& png_path);
 // InputError naming the file when the sensor origin is more than max range from the box.
 void checkFrameNearBox(const FrameInput& frame, const Box& box);
-
-// {"position_m": [x,y,z], "elapsed_s": t, "direction_of_motion": [dx,dy,dz]}; InputError naming
-// `origin` and the field for a missing field, a wrong type or a non-finite number.
-mission::VehicleState parseState(const nlohmann::json& j, const std::string& origin);
 
 // The configuration `setup` adapted to `map` (box and map options are the map's).
 mission::Config configForMap(const MissionSetup& setup, const VoxelGrid& map);

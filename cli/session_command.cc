@@ -8,8 +8,10 @@
 
 #include "cli/commands.h"
 #include "cli/replan_support.h"
+#include "cli/session_protocol.h"
 #include "core/error.h"
 #include "core/map_update.h"
+#include "io/atomic_file.h"
 #include "io/map_io.h"
 
 namespace vantage::cli {
@@ -17,14 +19,8 @@ namespace vantage::cli {
 namespace {
 
 void reply(const nlohmann::json& j) {
-  std::cout << j.dump() << "\n";
+  std::cout << replyLine(j) << "\n";
   std::cout.flush();
-}
-
-std::string stringField(const nlohmann::json& j, const char* key) {
-  if (!j.contains(key) || !j.at(key).is_string())
-    throw InputError(std::string("request field \"") + key + "\" must be a string (a file path)");
-  return j.at(key).get<std::string>();
 }
 
 }  // namespace
@@ -33,6 +29,7 @@ Command addSessionCommand(CLI::App& app) {
   struct Flags {
     std::string map, mission_file;
     int threads = 0;
+    double wait_s = 0.0;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* sub = app.add_subcommand(
@@ -46,81 +43,88 @@ Command addSessionCommand(CLI::App& app) {
       "  {\"type\":\"next\",\"state\":{...},\"count\":K}                  -> {\"type\":\"next\", "
       "...as 'vantage next'}\n"
       "  {\"type\":\"quit\"}\n"
-      "A bad request gets {\"type\":\"error\",\"message\":\"...\"} and the session goes on. After "
-      "every\n"
-      "frame the map is checkpointed atomically (previous kept as .prev); on start an existing "
-      "MAP\n"
-      "is loaded, so a restarted session resumes where the last one was.");
-  sub->add_option("--map", flags->map, "map stem or file (MAP.ot + MAP.vmap); created when missing")
+      "Every line gets one reply: a bad request (invalid JSON or UTF-8, an unknown type, a bad\n"
+      "field or file, a line over 1 MiB) gets {\"type\":\"error\",\"message\":\"...\"} and the\n"
+      "session goes on. After every frame the map is checkpointed (MAP.vmap replaced by one\n"
+      "rename; the checkpoint before kept as MAP.prev.vmap), so a kill loses at most the frame in\n"
+      "flight. The session holds the map's lock (MAP.lock): one writer at a time. On start an\n"
+      "existing MAP is loaded, so a restarted session resumes where the last one was.");
+  sub->add_option("--map", flags->map, "map stem or file (MAP.vmap, MAP.ot for octovis); created when missing")
       ->required();
   sub->add_option(
       "--mission", flags->mission_file,
       "mission file (YAML): box and map options of a new map, start, time limit, costs");
   sub->add_option("--threads", flags->threads, "scoring threads (default: all cores)");
+  sub->add_option("--wait", flags->wait_s,
+                  "seconds to wait for another writer (integrate, session) to release the map "
+                  "(default 0: fail at once, naming its pid)")
+      ->check(CLI::Range(0.0, 86400.0));
   Command command;
   command.app = sub;
   command.run = [flags]() {
     const MissionSetup setup = loadMission(flags->mission_file);
+    if (!mapExists(flags->map) && !flags->mission_file.empty())
+      io::makeDirectories(io::folderOf(io::mapStem(flags->map)));
+    const io::MapLock lock = io::MapLock::acquire(flags->map, flags->wait_s);
     bool created = false;
     VoxelGrid map = openMap(flags->map, setup, !flags->mission_file.empty(), created);
     const mission::Config config = configForMap(setup, map);
     MapUpdater updater(map.options(), config.camera);
-    long frames = 0;
+    long frames = 0;      // integrated into the map in memory
+    long saved = 0;       // of which in the checkpoint on disk
     reply({{"type", "ready"}, {"map", io::mapStem(flags->map)}, {"resumed", !created}});
     std::string line;
-    while (std::getline(std::cin, line)) {
+    bool too_long = false;
+    while (readSessionLine(std::cin, line, too_long)) {
+      if (too_long) {
+        reply(errorReply("request line longer than " + std::to_string(kMaxSessionLineBytes) +
+                         " bytes: refused (docs/session.md)"));
+        continue;
+      }
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
       try {
-        nlohmann::json req;
-        try {
-          req = nlohmann::json::parse(line);
-        } catch (const nlohmann::json::exception& e) {
-          throw InputError(std::string("request is not valid JSON: ") + e.what());
-        }
-        if (!req.is_object() || !req.contains("type") || !req.at("type").is_string())
-          throw InputError("request must be a JSON object with a string \"type\"");
-        const std::string type = req.at("type").get<std::string>();
-        if (type == "quit") {
-          reply({{"type", "bye"}, {"frames", frames}});
-          return 0;
-        }
-        if (type == "frame" || type == "cloud") {
-          FrameInput f;
-          if (type == "frame") {
-            const std::string png = req.contains("depth_png") ? stringField(req, "depth_png") : "";
-            f = readDepthInput(stringField(req, "depth_json"), png);
-          } else {
-            f.file = req.contains("pcd") ? stringField(req, "pcd") : stringField(req, "ply");
-            f = readFrameInput(f.file);
-            if (!f.is_cloud) throw InputError(f.file + ": a \"cloud\" request needs a .ply or .pcd file");
+        const SessionRequest req = parseSessionRequest(line);
+        switch (req.type) {
+          case SessionRequest::Type::Quit:
+            reply({{"type", "bye"}, {"frames", frames}});
+            return 0;
+          case SessionRequest::Type::Frame:
+          case SessionRequest::Type::Cloud: {
+            FrameInput f;
+            if (req.type == SessionRequest::Type::Frame) {
+              f = readDepthInput(req.depth_json, req.depth_png);
+            } else {
+              f = readFrameInput(req.cloud_file);
+              if (!f.is_cloud)
+                throw InputError(req.cloud_file + ": a \"cloud\" request needs a .ply or .pcd file");
+            }
+            checkFrameNearBox(f, map.box());
+            if (f.is_cloud)
+              updater.integrate(map, f.cloud);
+            else
+              updater.integrate(map, f.depth);
+            ++frames;
+            try {
+              io::saveMap(map, flags->map);
+            } catch (const InputError& e) {
+              throw InputError(std::string(e.what()) + " (the frame is in the map in memory; the map on disk holds " +
+                               std::to_string(saved) + " of the session's " + std::to_string(frames) +
+                               " frames until a checkpoint succeeds)");
+            }
+            saved = frames;
+            reply({{"type", "ack"}, {"frames", frames}});
+            break;
           }
-          checkFrameNearBox(f, map.box());
-          if (f.is_cloud)
-            updater.integrate(map, f.cloud);
-          else
-            updater.integrate(map, f.depth);
-          io::saveMap(map, flags->map);
-          ++frames;
-          reply({{"type", "ack"}, {"frames", frames}});
-        } else if (type == "next") {
-          if (!req.contains("state"))
-            throw InputError("a \"next\" request needs a \"state\" object");
-          const mission::VehicleState state = parseState(req.at("state"), "request state");
-          int count = 1;
-          if (req.contains("count")) {
-            if (!req.at("count").is_number_integer() || req.at("count").get<int>() < 1)
-              throw InputError("request field \"count\" must be an integer >= 1");
-            count = req.at("count").get<int>();
+          case SessionRequest::Type::Next: {
+            nlohmann::json out =
+                decideJson(config, setup.polygon_m, map, req.state, req.count, nullptr, flags->threads);
+            out["type"] = "next";
+            reply(out);
+            break;
           }
-          nlohmann::json out =
-              decideJson(config, setup.polygon_m, map, state, count, nullptr, flags->threads);
-          out["type"] = "next";
-          reply(out);
-        } else {
-          throw InputError("unknown request type \"" + type + "\" (frame, cloud, next, quit)");
         }
-      } catch (const Error& e) {
-        reply({{"type", "error"}, {"message", e.what()}});
+      } catch (const std::exception& e) {
+        reply(errorReply(e.what()));
       }
     }
     return 0;  // end of input

@@ -139,7 +139,7 @@ void addSimFlags(CLI::App* sub, SimArgs& a, bool with_method_and_start) {
                   "always fly to argmax U, paper Eq. 5)");
   }
   sub->add_option("--threads", a.threads, "Scoring threads (default: all cores)");
-  sub->add_option("--out", a.out, "Output folder (created; files are replaced atomically)")->required();
+  sub->add_option("--out", a.out, "Output folder (created; replaced as a whole set at the end: a failure or a kill leaves the previous set)")->required();
 }
 
 Eigen::Vector3d defaultStart(const Box& box, double hull_offset_m) {

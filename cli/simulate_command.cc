@@ -23,7 +23,7 @@ Command addSimulateCommand(CLI::App& app) {
   sub->add_flag("--quiet,-q", *quiet, "No progress display");
   sub->footer(
       "Writes to --out: run.yaml, metrics.csv/.json, trajectory.csv, viewpoints.csv, summary.json,\n"
-      "map.ot + map.vmap (the full map state; map.bt opens in octovis), SVG plots, and the mission\n"
+      "map.vmap (the full map state; map.ot and map.bt open in octovis), SVG plots, and the mission\n"
       "in every export format under mission/. Example:\n"
       "  vantage simulate --scene gz_house_1 --views 20 --out out/house");
   return {sub, [args, quiet] {

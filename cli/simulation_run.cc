@@ -13,6 +13,7 @@
 #include "io/config_io.h"
 #include "io/export_all.h"
 #include "io/map_io.h"
+#include "io/output_folder.h"
 #include "io/report.h"
 #include "io/sim_sensor.h"
 #include "io/visible_surface.h"
@@ -55,9 +56,10 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
                                 const std::function<void(const mission::Progress&)>& on_view) {
   io::SimulatedSensor sensor(scene.mesh, config.camera, config.mission.seed);
   io::checkStartOutsideScene(sensor.renderer(), config.mission.start_m);
-  io::makeDirectories(out_dir);
-  io::writeConfig(config, out_dir + "/run.yaml");
-  writeSceneJson(scene, out_dir + "/scene.json");
+  io::OutputFolder folder(out_dir);  // the whole set at the end, or the previous one
+  const std::string& dir = folder.path();
+  io::writeConfig(config, dir + "/run.yaml");
+  writeSceneJson(scene, dir + "/scene.json");
   const VoxelGrid truth_grid(config.mission.box, config.map);
   if (progress) std::fprintf(stderr, "%sground truth: the surface a camera of the flight envelope can see ...\n", label.c_str());
   io::VisibleSurfaceOptions visible;
@@ -82,16 +84,16 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
       minClearanceToMesh(sensor.renderer(), out.result, config.mission.min_altitude_m);
 
   io::writeMissionReport(out.result, mission::statusName(out.result.status), explorer.map(),
-                         out.min_clearance_to_mesh_m, out_dir);
-  io::saveMap(explorer.map(), out_dir + "/map");
+                         out.min_clearance_to_mesh_m, dir);
+  io::saveMap(explorer.map(), dir + "/map");
   {
     const auto tree = toOcTree(explorer.map());
-    const std::string bt = out_dir + "/map.bt", tmp = bt + ".tmp";
+    const std::string bt = dir + "/map.bt", tmp = bt + ".tmp";
     if (!tree->writeBinary(tmp) || std::rename(tmp.c_str(), bt.c_str()) != 0)
       throw InputError(bt + ": cannot write");
   }
-  io::makeDirectories(out_dir + "/mission");
-  io::exportAll(out.result.plan, out_dir + "/mission", io::Firmware::Px4);
+  io::exportAll(out.result.plan, dir + "/mission", io::Firmware::Px4);
+  folder.commit();
   return out;
 }
 

@@ -46,9 +46,13 @@ struct CameraOptions {
     requireRange("camera.render_image_size_px", render_image_size_px, 1, 8192);
     requireRange("camera.mount_pitch_deg", mount_pitch_deg, -90.0, 90.0);
     requirePositive("camera.max_range_m", max_range_m);
+    requireAtMost("camera.max_range_m", max_range_m, 1000.0, "m (1 km)");
     requirePositive("camera.frame_rate_hz", frame_rate_hz);
+    requireAtMost("camera.frame_rate_hz", frame_rate_hz, 1000.0, "Hz");
     requirePositive("camera.sigma_img_px", sigma_img_px);
+    requireAtMost("camera.sigma_img_px", sigma_img_px, 1000.0, "px");
     requireNonNegative("camera.depth_noise_coeff_per_m", depth_noise_coeff_per_m);
+    requireAtMost("camera.depth_noise_coeff_per_m", depth_noise_coeff_per_m, 1.0, "per m");
   }
 
   template <class V>

@@ -38,6 +38,12 @@ inline void requireNonNegative(const std::string& field, double v) {
   requireFinite(field, v);
   if (!(v >= 0)) failOption(field, v, "must be >= 0");
 }
+// An upper bound: `unit` follows it in the message ("must be <= 86400 s (24 h)").
+inline void requireAtMost(const std::string& field, double v, double hi, const std::string& unit) {
+  requireFinite(field, v);
+  if (!(v <= hi))
+    failOption(field, v, "must be <= " + formatValue(hi) + (unit.empty() ? "" : " " + unit));
+}
 inline void requireRange(const std::string& field, double v, double lo, double hi) {
   requireFinite(field, v);
   if (!(v >= lo && v <= hi))

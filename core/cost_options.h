@@ -26,8 +26,8 @@ struct CostOptions {
   bool turn_includes_view_legs = true;
 
   void validate() const {
-    requireNonNegative("cost.distance_weight_per_m", distance_weight_per_m);
-    requireNonNegative("cost.turn_weight_per_rad", turn_weight_per_rad);
+    requireWeight("cost.distance_weight_per_m", distance_weight_per_m);
+    requireWeight("cost.turn_weight_per_rad", turn_weight_per_rad);
     checkPair("cost.obstacle_below_weight", obstacle_below_weight_min, obstacle_below_weight_max, "");
     checkPair("cost.start_distance_weight", start_distance_weight_min_per_m,
               start_distance_weight_max_per_m, "_per_m");
@@ -62,10 +62,17 @@ struct CostOptions {
       "time_limit: Eq. (18) as printed");
   }
 
+  // The largest weight validate() takes (Table 1's largest is 3e4): far beyond it, a wrong unit.
+  static constexpr double kMaxWeight = 1e12;
+
  private:
+  static void requireWeight(const std::string& name, double w) {
+    requireNonNegative(name, w);
+    requireAtMost(name, w, kMaxWeight, "(Table 1's largest weight is 30000)");
+  }
   static void checkPair(const std::string& name, double lo, double hi, const std::string& unit) {
-    requireNonNegative(name + "_min" + unit, lo);
-    requireNonNegative(name + "_max" + unit, hi);
+    requireWeight(name + "_min" + unit, lo);
+    requireWeight(name + "_max" + unit, hi);
     if (!(lo <= hi))
       failOption(name + "_min" + unit, lo, "must be <= " + name + "_max" + unit + " (" + formatValue(hi) + ")");
   }

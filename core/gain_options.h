@@ -50,13 +50,19 @@ struct GainOptions {
     requireOpenRange("gain.min_visibility", min_visibility, 0.0, 1.0);
     requireOpenRange("gain.unknown_occupancy", unknown_occupancy, 0.0, 1.0);
     requirePositive("gain.frame_spacing_m", frame_spacing_m);
+    if (!(frame_spacing_m >= 0.01))
+      failOption("gain.frame_spacing_m", frame_spacing_m,
+                 "must be >= 0.01 m (a predicted frame per cm of path at most)");
+    requireAtMost("gain.frame_spacing_m", frame_spacing_m, 1000.0, "m (1 km)");
     if (path_gain != "distinct_voxels" && path_gain != "sum_of_frames")
       failOption("gain.path_gain", path_gain, "must be one of distinct_voxels, sum_of_frames");
     requirePositive("gain.gain_scale", gain_scale);
+    requireAtMost("gain.gain_scale", gain_scale, 1e12, "(the bundled scenes take 0.3)");
     if (balance != "per_decision" && balance != "gain_scale")
       failOption("gain.balance", balance, "must be one of per_decision, gain_scale");
     requireOpenRange("gain.worth_fraction", worth_fraction, 0.0, 1.0);
     requirePositive("gain.proximity_max_distance_m", proximity_max_distance_m);
+    requireAtMost("gain.proximity_max_distance_m", proximity_max_distance_m, 1000.0, "m (1 km)");
   }
 
   template <class V>

@@ -37,8 +37,10 @@ struct DdaFrame {
   }
   // floor(c / s) as OcTree::coordToKey computes it, with a floor for values in int range (without
   // SSE4.1, std::floor on a double is a long sequence that also serves larger values).
+  // Saturates at +-2^30 (NaN to +2^30) instead of an undefined conversion.
   int keyOf(float c) const {
-    const double x = res_factor * static_cast<double>(c);
+    double x = res_factor * static_cast<double>(c);
+    if (!(std::fabs(x) < 1073741824.0)) x = x < 0 ? -1073741824.0 : 1073741824.0;
     const int k = static_cast<int>(x);
     return k - static_cast<int>(x < static_cast<double>(k));
   }

@@ -26,6 +26,18 @@ Eigen::Vector3i unpackKey(std::uint64_t p) {
           static_cast<int>(p & m) - kKeyBias};
 }
 
+// End points are handled within 2^18 voxels of the sensor (26 km at 0.1 m), so that every key of
+// a frame fits the 21-bit packing above and int arithmetic. A point farther than that is moved
+// along its ray to half that distance: beyond any max range the update accepts, so it stays a
+// max-range ray in the same direction, as OctoMap's insertPointCloud with maxrange treats it.
+double safeRadiusM(double voxel_size_m) { return std::ldexp(voxel_size_m, 18); }
+
+Eigen::Vector3d pullIn(const Eigen::Vector3d& origin, const Eigen::Vector3d& p, double radius_m) {
+  const Eigen::Vector3d d = p - origin;
+  const double r = d.norm();
+  return r > radius_m ? Eigen::Vector3d(origin + d * (0.5 * radius_m / r)) : p;
+}
+
 void requireFiniteValue(const char* what, double v) {
   if (!std::isfinite(v)) throw InputError(std::string("depth frame: ") + what + " = " + formatValue(v) +
                                           ": must be a finite number");
@@ -66,6 +78,7 @@ void MapUpdater::integrate(VoxelGrid& grid, const DepthFrame& frame) {
 
   const Eigen::Matrix3d R = frame.T_world_camera.linear();
   const Eigen::Vector3d t = frame.T_world_camera.translation();
+  const double safe = safeRadiusM(grid.voxelSize());
   points_.clear();
   points_.reserve(n);
   for (int row = 0; row < frame.height; ++row) {
@@ -74,7 +87,7 @@ void MapUpdater::integrate(VoxelGrid& grid, const DepthFrame& frame) {
       const float z = frame.depth_m[static_cast<std::size_t>(row) * frame.width + col];
       if (!(z > 0.0f) || !std::isfinite(z)) continue;
       const double x = (col + 0.5 - frame.cx_px) / frame.fx_px;
-      points_.push_back((R * Eigen::Vector3d(x * z, y * z, z) + t).cast<float>());
+      points_.push_back(pullIn(t, R * Eigen::Vector3d(x * z, y * z, z) + t, safe).cast<float>());
     }
   }
   integratePoints(grid, t, frame.max_range_m);
@@ -85,15 +98,24 @@ void MapUpdater::integrate(VoxelGrid& grid, const PointCloudFrame& cloud) {
     throw InputError("point cloud: origin_m = " + formatValue(cloud.origin_m) + ": must be finite");
   if (!(cloud.max_range_m > 0) || !std::isfinite(cloud.max_range_m))
     throw InputError("point cloud: max_range_m = " + formatValue(cloud.max_range_m) + ": must be > 0");
+  const double safe = safeRadiusM(grid.voxelSize());
   points_.clear();
   points_.reserve(cloud.points_m.size());
   for (const auto& p : cloud.points_m)
-    if (p.allFinite()) points_.push_back(p);
+    if (p.allFinite()) points_.push_back(pullIn(cloud.origin_m, p.cast<double>(), safe).cast<float>());
   integratePoints(grid, cloud.origin_m, cloud.max_range_m);
 }
 
 void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_m, double max_range_m) {
   stats_ = IntegrationStats{};
+  const double safe = safeRadiusM(grid.voxelSize());
+  const Box& box = grid.box();
+  const double from_box = (origin_m - origin_m.cwiseMax(box.min_m).cwiseMin(box.max_m)).norm();
+  if (from_box > 0.25 * safe)
+    throw InputError("sensor origin " + formatValue(origin_m) + " is " + formatValue(from_box) +
+                     " m from the map's box: more than 2^16 voxels (" + formatValue(0.25 * safe) +
+                     " m) cannot be integrated (wrong pose or wrong map?)");
+  max_range_m = std::min(max_range_m, 0.25 * safe);  // the moved far points stay beyond it
   const std::size_t nvox = static_cast<std::size_t>(grid.size());
   if (endpoint_stamp_.size() != nvox) {
     endpoint_stamp_.assign(nvox, 0);

@@ -1,11 +1,20 @@
 #include "core/voxel_grid.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "core/error.h"
 #include "core/rank_one_ci.h"
 
 namespace vantage {
+
+double physicalMemoryBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
 
 VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options)
     : box_(box), options_(options), voxel_size_m_(options.voxel_size_m), origin_(box.min_m) {
@@ -26,6 +35,14 @@ VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options)
   if (cells.prod() > max_cells)
     throw InputError("map box " + formatValue(extent) + " m at " + formatValue(voxel_size_m_) +
                      " m voxels has " + formatValue(cells.prod()) + " voxels: at most 2e9");
+  // Refused before any allocation when the planner's arrays would not fit in this machine's memory.
+  const double need = cells.prod() * kPlannerBytesPerVoxel;
+  const double have = physicalMemoryBytes();
+  if (have > 0 && need > have)
+    throw InputError("map box " + formatValue(extent) + " m at " + formatValue(voxel_size_m_) + " m voxels has " +
+                     formatValue(cells.prod()) + " voxels: at about " + formatValue(kPlannerBytesPerVoxel) +
+                     " bytes per voxel Vantage would need " + formatValue(need / 1e9) + " GB, more than this machine's " +
+                     formatValue(have / 1e9) + " GB of memory; give a larger map.voxel_size_m or a smaller box");
   // A box edge that is a whole number of voxels (within rounding) gets exactly that many.
   auto count = [&](int a) {
     const double q = extent[a] / voxel_size_m_;
@@ -119,6 +136,17 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
       throw InputError("map surface voxel " + std::to_string(s) + " has an invalid index");
     if (num_views[s] > max_views_)
       throw InputError("map surface voxel " + std::to_string(s) + " stores too many views");
+    // Saved states are finite (unused views are zeros); a NaN would not even compare equal.
+    const double* c = &covariance[6 * s];
+    if (!std::all_of(c, c + 6, [](double v) { return std::isfinite(v); }))
+      throw InputError("map surface voxel " + std::to_string(s) + " has a non-finite covariance");
+    const auto first_view = views.begin() + static_cast<std::ptrdiff_t>(s * max_views_);
+    if (!std::all_of(first_view, first_view + max_views_,
+                     [](const Eigen::Vector3f& v) { return v.allFinite(); }))
+      throw InputError("map surface voxel " + std::to_string(s) + " has a non-finite stored view");
+    if (!surface_points[s].allFinite())
+      throw InputError("map surface voxel " + std::to_string(s) +
+                       " has a non-finite surface point");
     slot_of[slot_voxel[s]] = static_cast<std::int32_t>(s);
   }
   for (std::int64_t i = 0; i < n; ++i)

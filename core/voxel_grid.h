@@ -49,6 +49,7 @@ struct MapOptions {
 
   void validate() const {
     requirePositive("map.voxel_size_m", voxel_size_m);
+    requireAtMost("map.voxel_size_m", voxel_size_m, 100.0, "m");
     requireOpenRange("map.prob_hit", prob_hit, 0.5, 1.0);
     requireOpenRange("map.prob_miss", prob_miss, 0.0, 0.5);
     requireOpenRange("map.clamp_min", clamp_min, 0.0, 1.0);
@@ -58,6 +59,8 @@ struct MapOptions {
     requireOpenRange("map.occupancy_threshold", occupancy_threshold, 0.0, 1.0);
     requireRange("map.max_views_per_voxel", max_views_per_voxel, 1, 255);
     requirePositive("map.sigma_max_sq_m2", sigma_max_sq_m2);
+    requireAtMost("map.sigma_max_sq_m2", sigma_max_sq_m2, 1e12,
+                  "m^2 (a 1000 km standard deviation)");
     requireOpenRange("map.grazing_angle_deg", grazing_angle_deg, 0.0, 90.0);
   }
 
@@ -81,9 +84,17 @@ struct MapOptions {
 
 inline float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 
+// What a voxel of the map costs in memory across the planner (map, map update, distance field,
+// gain scratch, ground truth of a simulation): measured 82-97 bytes with `vantage simulate` on a
+// 64 x 44 x 22 m box at 0.1 and 0.2 m voxels (peak RSS / voxels); docs/performance.md.
+constexpr double kPlannerBytesPerVoxel = 100.0;
+// This machine's physical memory (sysconf), 0 when unknown.
+double physicalMemoryBytes();
+
 class VoxelGrid {
  public:
-  // Throws InputError when the box is not finite, inverted, or smaller than one voxel on an axis.
+  // Throws InputError when the box is not finite, inverted, or smaller than one voxel on an axis,
+  // or when its voxels at kPlannerBytesPerVoxel would need more than physicalMemoryBytes().
   VoxelGrid(const Box& box, const MapOptions& options);
 
   const Box& box() const { return box_; }

@@ -20,8 +20,11 @@ struct HullOptions {
 
   void validate() const {
     requirePositive("hull.offset_m", offset_m);
+    requireAtMost("hull.offset_m", offset_m, 1000.0, "m (1 km)");
     requirePositive("hull.alpha_m", alpha_m);
+    requireAtMost("hull.alpha_m", alpha_m, 1000.0, "m (1 km)");
     requireNonNegative("hull.refine_tolerance_m", refine_tolerance_m);
+    requireAtMost("hull.refine_tolerance_m", refine_tolerance_m, 1000.0, "m (1 km)");
   }
   template <class V>
   void fields(V& v) {
@@ -41,6 +44,7 @@ struct CandidateOptions {
     requireRange("candidates.count", count, 1, 100000);
     requireRange("candidates.max_resample_rounds", max_resample_rounds, 0, 1000);
     requireNonNegative("candidates.clearance_m", clearance_m);
+    requireAtMost("candidates.clearance_m", clearance_m, 1000.0, "m (1 km)");
   }
   template <class V>
   void fields(V& v) {
@@ -62,7 +66,11 @@ struct PathOptions {
       failOption("paths.planner", planner, "must be one of rrt_connect, rrt_star");
     requireRange("paths.max_iterations", max_iterations, 1, 100000000);
     requirePositive("paths.time_cap_s", time_cap_s);
+    requireAtMost("paths.time_cap_s", time_cap_s, 3600.0, "s (1 h per path query)");
     requireNonNegative("paths.check_step_m", check_step_m);
+    if (check_step_m > 0 && !(check_step_m >= 0.01))
+      failOption("paths.check_step_m", check_step_m, "must be 0 (voxel_size_m/2) or >= 0.01 m");
+    requireAtMost("paths.check_step_m", check_step_m, 1000.0, "m (1 km)");
   }
   template <class V>
   void fields(V& v) {

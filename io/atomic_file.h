@@ -5,8 +5,23 @@
 
 namespace vantage::io {
 
-// Writes `content` to `path` through `path.tmp.<pid>`, fsync, rename. InputError on failure.
+// Writes `content` to `path` through `path.tmp.<pid>`: write, fsync, rename, fsync of the
+// folder. The file under `path` is the old one or the new one whatever the moment of a kill or a
+// write error; InputError on failure (the temporary removed).
 void writeFileAtomic(const std::string& path, const std::string& content);
+// Writes `content` to `path` (created or truncated) and fsyncs it; InputError on failure, the
+// file removed. The first step of an atomic write (then renameFile, syncFolderOf). Messages name
+// `shown_name` when given (the final name of a temporary file).
+void writeFileDurable(const std::string& path, const std::string& content,
+                      const std::string& shown_name = "");
+// rename(2) with an InputError naming both paths on failure.
+void renameFile(const std::string& from, const std::string& to);
+// fsyncs the folder holding `path` so that a rename in it survives a power cut (errors ignored:
+// some file systems do not sync folders).
+void syncFolderOf(const std::string& path);
+// The folder part of `path` ("." when it has none).
+std::string folderOf(const std::string& path);
+
 // Reads a whole file (InputError naming it when missing or unreadable). "-" reads stdin.
 std::string readFile(const std::string& path);
 // Creates `dir` and its parents (InputError on failure).

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -134,7 +135,7 @@ struct SectionMatcher {
     if (!value.IsMap())
       throw ConfigError(key, lineOf(source, value) + "section '" + key + "' must be a map of keys");
     for (auto it = value.begin(); it != value.end(); ++it) {
-      const std::string field_key = it->first.as<std::string>();
+      const std::string field_key = it->first.Scalar();  // checkKeys: a name
       FieldMatcher matcher{field_key, source, key, it->second};
       options.fields(matcher);
       if (!matcher.found) {
@@ -157,12 +158,61 @@ struct SectionLister {
   }
 };
 
+// The one YAML document of `text` (Null when there is none). yaml-cpp's Load would read the first
+// of several documents and drop the rest silently.
 YAML::Node parseYaml(const std::string& text, const std::string& name) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }
+  if (documents.size() > 1)
+    throw ConfigError(name + ":" + std::to_string(documents[1].Mark().line + 1) +
+                      ": a second YAML document (after '---'): a mission file is one document");
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
+std::string kindOf(const YAML::Node& node) {
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a map";
+  return node.IsNull() ? "empty" : "a scalar";
+}
+
+// ConfigError "FILE:LINE: duplicate key" for a key given twice in one map, at any depth (yaml-cpp
+// 0.7 keeps both: iteration sees both, node[key] finds the first), and for a key that is not a
+// name. A node reached again through an alias (same position in the text) is walked once, so that
+// aliases cannot loop or multiply the walk.
+void checkKeys(const YAML::Node& node, const std::string& path, const std::string& name,
+               std::set<std::size_t>& walked) {
+  if (!node.IsMap() && !node.IsSequence()) return;
+  if (!walked.insert(node.Mark().pos).second) return;
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      checkKeys(node[i], path + "[" + std::to_string(i) + "]", name, walked);
+    return;
+  }
+  std::map<std::string, int> first_line;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    if (!it->first.IsScalar())
+      throw ConfigError(path, lineOf(name, it->first.IsNull() ? it->second : it->first) + "a key " +
+                                  (path.empty() ? "" : "in \"" + path + "\" ") + "is " +
+                                  kindOf(it->first) + ": keys must be names");
+    const std::string key = it->first.Scalar();
+    const std::string full = path.empty() ? key : path + "." + key;
+    const int line = it->first.Mark().line + 1;
+    const auto [first, inserted] = first_line.emplace(key, line);
+    if (!inserted)
+      throw ConfigError(full, lineOf(name, it->first) + "duplicate key \"" + full +
+                                  "\" (first set on line " + std::to_string(first->second) + ")");
+    checkKeys(it->second, full, name, walked);
+  }
+}
+
+std::string sectionNames(mission::Config& config) {
+  SectionLister lister;
+  config.sections(lister);
+  return lister.names;
 }
 
 // The line of the key that set `field` ("cost.turn_weight_per_rad" or a prefix such as
@@ -180,6 +230,25 @@ int lineOfField(const YAML::Node& root, const std::string& field) {
     }
   }
   return 0;
+}
+
+// The line of the key, among those the file set, that `message` names first ("area.max_height_m
+// = 30: must be > area.min_height_m (40)" when the file set only min_height_m), or 0.
+int lineOfNamedField(const YAML::Node& root, const std::string& message) {
+  if (!root.IsMap()) return 0;
+  std::size_t first = std::string::npos;
+  int line = 0;
+  for (auto s = root.begin(); s != root.end(); ++s) {
+    if (!s->second.IsMap()) continue;
+    for (auto k = s->second.begin(); k != s->second.end(); ++k) {
+      const auto at = message.find(s->first.Scalar() + "." + k->first.Scalar());
+      if (at < first) {
+        first = at;
+        line = k->first.Mark().line + 1;
+      }
+    }
+  }
+  return line;
 }
 
 struct YamlWriter {
@@ -225,25 +294,22 @@ std::set<std::string> overlayConfig(mission::Config& config, const std::string& 
                                     const std::string& name) {
   std::set<std::string> set_keys;
   const YAML::Node root = parseYaml(text, name);
-  if (root.IsNull()) return set_keys;  // an empty file keeps every default
+  if (root.IsNull())  // nothing, blanks, comments, '---' or a bare null: a wrong or cut file
+    throw ConfigError(name +
+                      ": the mission file is empty (no keys): it must be a map of sections (" +
+                      sectionNames(config) + "); 'vantage config --print-defaults' prints one");
   if (!root.IsMap())
-    throw ConfigError(lineOf(name, root) + "the file must be a map of sections (" +
-                      [&] {
-                        SectionLister l;
-                        config.sections(l);
-                        return l.names;
-                      }() +
-                      ")");
+    throw ConfigError(lineOf(name, root) + "the mission file's top level is " + kindOf(root) +
+                      ": it must be a map of sections (" + sectionNames(config) + ")");
+  std::set<std::size_t> walked;
+  checkKeys(root, "", name, walked);
   for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
+    const std::string key = it->first.Scalar();
     SectionMatcher matcher{key, name, it->second, &set_keys};
     config.sections(matcher);
-    if (!matcher.found) {
-      SectionLister lister;
-      config.sections(lister);
+    if (!matcher.found)
       throw ConfigError(key, lineOf(name, it->first) + "unknown section '" + key +
-                                 "' (valid: " + lister.names + ")");
-    }
+                                 "' (valid: " + sectionNames(config) + ")");
   }
   return set_keys;
 }
@@ -256,12 +322,41 @@ void validateConfig(const mission::Config& config, const std::string& source_nam
     if (source_name.empty()) throw;
     int line = 0;
     try {
-      line = lineOfField(YAML::Load(source_text), e.field());
+      const YAML::Node root = YAML::Load(source_text);
+      line = lineOfField(root, e.field());
+      if (line == 0) line = lineOfNamedField(root, e.what());  // a rule between two fields
     } catch (const YAML::Exception&) {
     }
     if (line == 0) throw;
     throw ConfigError(e.field(), source_name + ":" + std::to_string(line) + ": " + e.what());
   }
+}
+
+void requireHome(const std::set<std::string>& set_keys, const std::string& source_text,
+                 const std::string& source_name, const std::string& use) {
+  std::string missing;
+  int given = 0;
+  for (const char* key : {"latitude_deg", "longitude_deg", "altitude_amsl_m"}) {
+    if (set_keys.count(std::string("home.") + key))
+      ++given;
+    else
+      missing += (missing.empty() ? "" : ", ") + std::string(key);
+  }
+  if (missing.empty()) return;
+  const std::string rule = "a mission " + use +
+                           " must give home: {latitude_deg, longitude_deg, altitude_amsl_m} (the "
+                           "start point's WGS84 position); the example home near Bonn is not used";
+  if (source_name.empty()) throw ConfigError("home", "no mission file: " + rule);
+  if (given == 0) throw ConfigError("home", source_name + ": no home: " + rule);
+  int line = 0;
+  try {
+    const YAML::Node root = YAML::Load(source_text);
+    for (auto it = root.begin(); it != root.end() && line == 0; ++it)
+      if (it->first.Scalar() == "home") line = it->first.Mark().line + 1;
+  } catch (const YAML::Exception&) {
+  }
+  throw ConfigError("home", source_name + ":" + std::to_string(line) + ": home: lacks " + missing +
+                                ": " + rule);
 }
 
 mission::Config parseConfig(const std::string& text, const std::string& name) {

@@ -190,11 +190,6 @@ class JsonFields {
   const json& root_;
 };
 
-std::string folderOf(const std::string& path) {
-  const std::filesystem::path p(path);
-  return p.has_parent_path() ? p.parent_path().string() : std::string(".");
-}
-
 }  // namespace
 
 PointCloudFrame depthFrameToCloud(const DepthFrame& frame) {

@@ -1,21 +1,28 @@
 #include "io/map_io.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <memory>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include <octomap/OcTree.h>
 
 #include "core/error.h"
 #include "core/octomap_convert.h"
+#include "io/atomic_file.h"
 
 namespace vantage::io {
 
@@ -37,48 +44,38 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 std::string errnoText() { return std::strerror(errno); }
 
-// Writes bytes to `path` atomically: temp file, fsync, keep the old file as .prev, rename.
-void writeAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError("cannot write " + tmp + ": " + errnoText());
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = errnoText();
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError("cannot write " + tmp + ": " + why);
+testing::CheckpointHook checkpoint_hook = nullptr;
+
+void step(int k) {
+  if (checkpoint_hook) checkpoint_hook(k);
+}
+
+std::string tmpName(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
+
+// `prev` becomes the file now at `current` (a hard link; a copy where the file system has none).
+void keepPrevious(const std::string& current, const std::string& prev) {
+  const std::string tmp = tmpName(prev);
+  ::unlink(tmp.c_str());
+  if (::link(current.c_str(), tmp.c_str()) != 0) {
+    std::string bytes;
+    try {
+      bytes = readFile(current);
+    } catch (const InputError& e) {
+      throw InputError("cannot keep the previous checkpoint " + current + " as " + prev + ": " + e.what());
     }
-    done += static_cast<std::size_t>(w);
+    writeFileDurable(tmp, bytes, prev);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string why = errnoText();
+  step(2);
+  try {
+    renameFile(tmp, prev);
+  } catch (...) {
     ::unlink(tmp.c_str());
-    throw InputError("cannot write " + tmp + ": " + why);
+    throw;
   }
-  if (::access(path.c_str(), F_OK) == 0) {
-    const std::string prev = path + ".prev";
-    if (::rename(path.c_str(), prev.c_str()) != 0) {
-      const std::string why = errnoText();
-      ::unlink(tmp.c_str());
-      throw InputError("cannot keep the previous " + path + " as " + prev + ": " + why);
-    }
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = errnoText();
-    ::unlink(tmp.c_str());
-    throw InputError("cannot rename " + tmp + " to " + path + ": " + why);
-  }
-  const std::size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  // When `prev` was already a link to `current` (a save killed after step 3), rename(2) does
+  // nothing and leaves `tmp` behind.
+  ::unlink(tmp.c_str());
+  step(3);
 }
 
 std::string readAll(const std::string& path) {
@@ -140,6 +137,13 @@ std::string mapStem(const std::string& path) {
   return path;
 }
 
+std::string previousMapStem(const std::string& path) { return mapStem(path) + ".prev"; }
+
+bool mapFileExists(const std::string& path) {
+  const std::string stem = mapStem(path);
+  return ::access((stem + ".vmap").c_str(), F_OK) == 0 || ::access((stem + ".ot").c_str(), F_OK) == 0;
+}
+
 void saveMap(const VoxelGrid& grid, const std::string& path) {
   const std::string stem = mapStem(path);
   const std::string ot_path = stem + ".ot", vmap_path = stem + ".vmap";
@@ -165,7 +169,7 @@ void saveMap(const VoxelGrid& grid, const std::string& path) {
   w.put(static_cast<std::int32_t>(grid.ny()));
   w.put(static_cast<std::int32_t>(grid.nz()));
   w.put(static_cast<std::uint64_t>(ot_bytes.size()));
-  w.put(fnv1a(ot_bytes.data(), ot_bytes.size()));
+  w.putArray(ot_bytes.data(), ot_bytes.size());
   const std::uint64_t slots = static_cast<std::uint64_t>(grid.numSlots());
   w.put(slots);
   w.putArray(grid.slotVoxelArray().data(), slots);
@@ -177,25 +181,48 @@ void saveMap(const VoxelGrid& grid, const std::string& path) {
   const std::uint64_t checksum = fnv1a(w.bytes().data(), w.bytes().size());
   w.put(checksum);
 
-  writeAtomically(ot_path, ot_bytes);
-  writeAtomically(vmap_path, w.bytes());
+  // The .vmap is the checkpoint: one file, replaced by one rename.
+  const std::string vmap_tmp = tmpName(vmap_path);
+  writeFileDurable(vmap_tmp, w.bytes(), vmap_path);
+  step(1);
+  try {
+    if (::access(vmap_path.c_str(), F_OK) == 0) keepPrevious(vmap_path, previousMapStem(stem) + ".vmap");
+    renameFile(vmap_tmp, vmap_path);
+  } catch (...) {
+    ::unlink(vmap_tmp.c_str());
+    throw;
+  }
+  step(4);
+  syncFolderOf(vmap_path);
+  step(5);
+  // The .ot for OctoMap's tools, after the commit (loading never reads it).
+  const std::string ot_tmp = tmpName(ot_path);
+  writeFileDurable(ot_tmp, ot_bytes, ot_path);
+  step(6);
+  try {
+    renameFile(ot_tmp, ot_path);
+  } catch (...) {
+    ::unlink(ot_tmp.c_str());
+    throw;
+  }
+  step(7);
+  syncFolderOf(ot_path);
 }
 
-VoxelGrid loadMap(const std::string& path) {
-  const std::string stem = mapStem(path);
+namespace {
+
+VoxelGrid loadMapFile(const std::string& stem) {
   const std::string ot_path = stem + ".ot", vmap_path = stem + ".vmap";
   const std::string vmap = readAll(vmap_path);
   Reader r(vmap, vmap_path);
   char magic[sizeof(kMagic)];
   r.getArray(magic, sizeof(magic), "the magic number");
   if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
-    throw InputError("map file " + vmap_path + " is not a Vantage map side file (bad magic number)");
+    throw InputError("map file " + vmap_path + " is not a Vantage map file (bad magic number)");
   const auto version = r.get<std::uint32_t>("the format version");
-  if (version != kMapFormatVersion)
+  if (version != kMapFormatVersion && version != 1)
     throw InputError("map file " + vmap_path + " has format version " + std::to_string(version) +
-                     "; this build reads version " + std::to_string(kMapFormatVersion));
-  if (vmap.size() < sizeof(std::uint64_t))
-    throw InputError("map file " + vmap_path + " is truncated");
+                     "; this build reads versions 1 and " + std::to_string(kMapFormatVersion));
   Box box;
   r.getArray(box.min_m.data(), 3, "the box");
   r.getArray(box.max_m.data(), 3, "the box");
@@ -212,7 +239,17 @@ VoxelGrid loadMap(const std::string& path) {
   const auto ny = r.get<std::int32_t>("the grid size");
   const auto nz = r.get<std::int32_t>("the grid size");
   const auto ot_size = r.get<std::uint64_t>("the octree size");
-  const auto ot_hash = r.get<std::uint64_t>("the octree hash");
+  std::string ot;
+  std::uint64_t ot_hash = 0;
+  if (version == 1) {
+    ot_hash = r.get<std::uint64_t>("the octree hash");
+  } else {
+    if (ot_size > vmap.size())
+      throw InputError("map file " + vmap_path + " is truncated: it declares an octree of " +
+                       std::to_string(ot_size) + " bytes, the file has " + std::to_string(vmap.size()));
+    ot.resize(static_cast<std::size_t>(ot_size));
+    r.getArray(ot.data(), ot.size(), "the octree");
+  }
   const auto slots = r.get<std::uint64_t>("the surface count");
   try {
     o.validate();
@@ -225,6 +262,9 @@ VoxelGrid loadMap(const std::string& path) {
                      " surface voxels");
   const std::size_t ns = static_cast<std::size_t>(slots);
   const std::size_t k = static_cast<std::size_t>(o.max_views_per_voxel);
+  if (k != 0 && ns > max_slots / k)
+    throw InputError("map file " + vmap_path + " is truncated: it declares " + std::to_string(slots) +
+                     " surface voxels of " + std::to_string(k) + " views");
   std::vector<std::int64_t> slot_voxel(ns);
   std::vector<double> cov(6 * ns);
   std::vector<std::uint8_t> num_views(ns);
@@ -241,14 +281,16 @@ VoxelGrid loadMap(const std::string& path) {
                      " unexpected trailing bytes");
   if (checksum != fnv1a(vmap.data(), body))
     throw InputError("map file " + vmap_path + " is corrupt (checksum mismatch)");
-
-  const std::string ot = readAll(ot_path);
-  if (ot.size() != ot_size)
-    throw InputError("map file " + ot_path + " has " + std::to_string(ot.size()) + " bytes, " + vmap_path +
-                     " expects " + std::to_string(ot_size) + " (truncated, or not the octree of this map)");
-  if (fnv1a(ot.data(), ot.size()) != ot_hash)
-    throw InputError("map file " + ot_path + " does not match " + vmap_path +
-                     " (hash mismatch: corrupt, or written by another save)");
+  const std::string& octree_file = version == 1 ? ot_path : vmap_path;
+  if (version == 1) {
+    ot = readAll(ot_path);
+    if (ot.size() != ot_size)
+      throw InputError("map file " + ot_path + " has " + std::to_string(ot.size()) + " bytes, " + vmap_path +
+                       " expects " + std::to_string(ot_size) + " (truncated, or not the octree of this map)");
+    if (fnv1a(ot.data(), ot.size()) != ot_hash)
+      throw InputError("map file " + ot_path + " does not match " + vmap_path +
+                       " (hash mismatch: corrupt, or written by another save)");
+  }
 
   VoxelGrid grid(box, o);
   if (grid.nx() != nx || grid.ny() != ny || grid.nz() != nz)
@@ -262,7 +304,7 @@ VoxelGrid loadMap(const std::string& path) {
   double res = 0;
   bool data = false;
   if (!std::getline(ot_in, line) || line.rfind("# Octomap OcTree file", 0) != 0)
-    throw InputError("map file " + ot_path + " is not an OctoMap .ot file");
+    throw InputError("map file " + octree_file + " does not hold an OctoMap .ot octree");
   while (std::getline(ot_in, line)) {
     std::istringstream fields(line);
     std::string token;
@@ -275,14 +317,109 @@ VoxelGrid loadMap(const std::string& path) {
     }
   }
   if (!data || id != "OcTree" || !(res > 0))
-    throw InputError("map file " + ot_path + " is not an OctoMap OcTree (.ot) file (id \"" + id + "\")");
+    throw InputError("map file " + octree_file + " does not hold an OctoMap OcTree (id \"" + id + "\")");
   auto tree = std::make_unique<octomap::OcTree>(res);
   tree->readData(ot_in);
-  if (!ot_in) throw InputError("map file " + ot_path + " is truncated or corrupt (octree data)");
+  if (!ot_in) throw InputError("map file " + octree_file + " is truncated or corrupt (octree data)");
   occupancyFromOcTree(*tree, grid);
   grid.restore(grid.logOddsArray(), grid.stateArray(), std::move(slot_voxel), std::move(cov),
                std::move(num_views), std::move(views), std::move(points));
   return grid;
 }
+
+}  // namespace
+
+VoxelGrid loadMap(const std::string& path) {
+  const std::string stem = mapStem(path);
+  try {
+    return loadMapFile(stem);
+  } catch (const InputError& e) {
+    const std::string prev = previousMapStem(stem);
+    if (::access((prev + ".vmap").c_str(), F_OK) != 0) throw;
+    throw InputError(std::string(e.what()) + "; the previous checkpoint " + prev +
+                     ".vmap is beside it: give --map " + prev + " to use it");
+  }
+}
+
+int removeStaleMapTemporaries(const std::string& path) {
+  const std::string stem = mapStem(path);
+  const std::string folder = folderOf(stem);
+  const std::string base = stem.substr(stem.find_last_of('/') == std::string::npos ? 0 : stem.find_last_of('/') + 1);
+  DIR* d = ::opendir(folder.c_str());
+  if (!d) return 0;
+  int removed = 0;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.rfind(base + ".", 0) != 0) continue;
+    const std::size_t tmp = name.rfind(".tmp.");
+    if (tmp == std::string::npos || tmp + 5 >= name.size()) continue;
+    const std::string pid_text = name.substr(tmp + 5);
+    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    const bool alive = pid == ::getpid() ? false : (::kill(pid, 0) == 0 || errno == EPERM);
+    if (alive) continue;
+    if (::unlink((folder + "/" + name).c_str()) == 0) ++removed;
+  }
+  ::closedir(d);
+  return removed;
+}
+
+namespace {
+
+std::string holderOf(int fd) {
+  char buf[64] = {};
+  const ssize_t n = ::pread(fd, buf, sizeof(buf) - 1, 0);
+  std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "";
+  while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+  if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) return "a process of unknown pid";
+  std::ifstream comm("/proc/" + pid + "/comm");
+  std::string program;
+  std::getline(comm, program);
+  return "pid " + pid + (program.empty() ? "" : " (" + program + ")");
+}
+
+}  // namespace
+
+MapLock MapLock::acquire(const std::string& path, double wait_s) {
+  const std::string lock_path = mapStem(path) + ".lock";
+  const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw InputError(lock_path + ": cannot create the map's lock file: " + errnoText() +
+                     (errno == ENOENT ? " (the folder " + folderOf(lock_path) + " does not exist)" : ""));
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::max(0.0, wait_s));
+  while (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (errno == EINTR) continue;
+    if (errno != EWOULDBLOCK) {
+      const std::string why = errnoText();
+      ::close(fd);
+      throw InputError(lock_path + ": cannot lock the map: " + why);
+    }
+    if (std::chrono::steady_clock::now() >= until) {
+      const std::string holder = holderOf(fd);
+      ::close(fd);
+      throw InputError("map " + mapStem(path) + " is being written by " + holder + " (lock " + lock_path +
+                       "): one writer at a time; wait for it to finish, or give --wait SECONDS");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    const std::string why = errnoText();
+    ::close(fd);
+    throw InputError(lock_path + ": cannot write the map's lock file: " + why);
+  }
+  removeStaleMapTemporaries(path);
+  return MapLock(fd);
+}
+
+MapLock::MapLock(MapLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+
+MapLock::~MapLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+namespace testing {
+void setCheckpointHook(CheckpointHook hook) { checkpoint_hook = hook; }
+}  // namespace testing
 
 }  // namespace vantage::io

@@ -27,7 +27,11 @@ struct AreaOptions {
 
   void validate() const {
     requireNonNegative("area.min_height_m", min_height_m);
+    requireAtMost("area.min_height_m", min_height_m, MissionOptions::kMaxHeightM,
+                  "m (10 km above home)");
     requirePositive("area.max_height_m", max_height_m);
+    requireAtMost("area.max_height_m", max_height_m, MissionOptions::kMaxHeightM,
+                  "m (10 km above home)");
     if (!(max_height_m > min_height_m))
       failOption("area.max_height_m", max_height_m,
                  "must be > area.min_height_m (" + formatValue(min_height_m) + ")");
@@ -77,13 +81,18 @@ struct Config {
                      ") along every axis");
     // OctoMap keys are 16 bits around the origin: the .ot/.bt maps can hold nothing farther.
     const double reach_m = 32767.0 * map.voxel_size_m;
-    if (std::max(mission.box.min_m.cwiseAbs().maxCoeff(), mission.box.max_m.cwiseAbs().maxCoeff()) > reach_m)
-      failOption("mission.box_min_m", mission.box.min_m,
-                 "the box (max " + formatValue(mission.box.max_m) + ") must lie within " + formatValue(reach_m) +
+    const bool min_out = mission.box.min_m.cwiseAbs().maxCoeff() > reach_m;
+    if (min_out || mission.box.max_m.cwiseAbs().maxCoeff() > reach_m) {  // the corner names itself
+      const Eigen::Vector3d& bad = min_out ? mission.box.min_m : mission.box.max_m;
+      const Eigen::Vector3d& other = min_out ? mission.box.max_m : mission.box.min_m;
+      failOption(min_out ? "mission.box_min_m" : "mission.box_max_m", bad,
+                 std::string("the box (") + (min_out ? "max " : "min ") + formatValue(other) +
+                     ") must lie within " + formatValue(reach_m) +
                      " m of the origin on every axis (OctoMap's key range at map.voxel_size_m = " +
                      formatValue(map.voxel_size_m) +
                      "): use local coordinates (a mission's frame is ENU at its home; a scene mesh file "
                      "is moved there with --mesh-frame ground)");
+    }
     const double voxels = (mission.box.size() / map.voxel_size_m).array().ceil().prod();
     if (voxels > kMaxMapVoxels)
       failOption("mission.box", mission.box.size(),

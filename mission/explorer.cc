@@ -9,6 +9,9 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <exception>
+#include <mutex>
+#include <system_error>
 #include <thread>
 
 #include "core/check.h"
@@ -27,6 +30,11 @@
 #include "mission/timeline.h"
 
 namespace vantage::mission {
+
+namespace testing {
+ScoreHook score_hook = nullptr;
+void setScoreHook(ScoreHook hook) { score_hook = hook; }
+}  // namespace testing
 
 const char* statusName(MissionStatus status) {
   switch (status) {
@@ -268,6 +276,7 @@ struct Explorer::Impl {
       // Candidates are handed out one at a time (their paths differ in length); a candidate's
       // score does not depend on the thread or on the order (the planner seeds each query itself).
       for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
+        if (testing::score_hook) testing::score_hook(i);
         Scored& c = cands[i];
         geometry::PathResult pr;
         if (c.is_home) {
@@ -321,11 +330,27 @@ struct Explorer::Impl {
         c.valid = true;
       }
     };
+    // An exception in a worker (out of memory, a bug) stops the others and reaches the caller
+    // as it is, after every thread has joined.
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto guarded = [&] {
+      try {
+        work();
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    };
     std::vector<std::thread> pool;
-    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-    work();
+    try {
+      for (int w = 1; w < workers; ++w) pool.emplace_back(guarded);
+    } catch (const std::system_error&) {  // no more threads: the ones started and this one score
+    }
+    guarded();
     for (auto& th : pool) th.join();
-
+    if (failure) std::rethrow_exception(failure);
   }
 
   // The factor of the reported gain: gain.gain_scale with balance gain_scale (the I of U = s I -

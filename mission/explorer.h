@@ -163,4 +163,12 @@ class Explorer {
   std::unique_ptr<Impl> impl_;
 };
 
+namespace testing {
+// Called by the scoring threads before each candidate (its index); tests throw from it to check
+// that a worker's exception reaches the caller of decideNext. nullptr (the default) for none.
+using ScoreHook = void (*)(int candidate);
+extern ScoreHook score_hook;
+void setScoreHook(ScoreHook hook);
+}  // namespace testing
+
 }  // namespace vantage::mission

@@ -32,22 +32,41 @@ struct MissionOptions {
   double max_altitude_m = 120.0;          // flight ceiling
   std::uint64_t seed = 1;                 // makes every run repeatable
 
+  // Upper bounds of validate(): far beyond any real mission, they catch a wrong unit or a typo.
+  static constexpr double kMaxTimeS = 86400.0;     // a day: time_limit_s, reserve_s
+  static constexpr double kMaxHeightM = 10000.0;   // above home: altitudes, take-off, area heights
+  static constexpr double kMaxStartM = 100000.0;   // |start_m| per axis: a local frame, not UTM
+
   double leadS() const { return lead_fraction * time_limit_s; }
 
   void validate() const {
     box.validate("mission.box");
     requireFinite("mission.start_m", start_m);
+    if (!(start_m.cwiseAbs().maxCoeff() <= kMaxStartM))
+      failOption("mission.start_m", start_m,
+                 "must lie within " + formatValue(kMaxStartM) +
+                     " m (100 km) of the origin on every axis (local ENU metres, not UTM or "
+                     "lat/lon)");
     requirePositive("mission.time_limit_s", time_limit_s);
+    requireAtMost("mission.time_limit_s", time_limit_s, kMaxTimeS, "s (24 h)");
     requireRange("mission.max_views", max_views, 1, 100000);
     requirePositive("mission.cruise_speed_mps", cruise_speed_mps);
+    requireAtMost("mission.cruise_speed_mps", cruise_speed_mps, 100.0, "m/s (360 km/h)");
     requireNonNegative("mission.hover_per_view_s", hover_per_view_s);
+    requireAtMost("mission.hover_per_view_s", hover_per_view_s, 3600.0, "s (1 h)");
     requireNonNegative("mission.takeoff_altitude_m", takeoff_altitude_m);
+    requireAtMost("mission.takeoff_altitude_m", takeoff_altitude_m, kMaxHeightM,
+                  "m (10 km above home)");
     requireNonNegative("mission.reserve_s", reserve_s);
+    requireAtMost("mission.reserve_s", reserve_s, kMaxTimeS, "s (24 h)");
     if (!(lead_fraction >= 0.0 && lead_fraction < 1.0))
       failOption("mission.lead_fraction", lead_fraction, "must be in [0, 1)");
     requirePositive("mission.landing_tolerance_m", landing_tolerance_m);
+    requireAtMost("mission.landing_tolerance_m", landing_tolerance_m, 100.0, "m");
     requireNonNegative("mission.min_altitude_m", min_altitude_m);
+    requireAtMost("mission.min_altitude_m", min_altitude_m, kMaxHeightM, "m (10 km above home)");
     requirePositive("mission.max_altitude_m", max_altitude_m);
+    requireAtMost("mission.max_altitude_m", max_altitude_m, kMaxHeightM, "m (10 km above home)");
     if (!(max_altitude_m > min_altitude_m))
       failOption("mission.max_altitude_m", max_altitude_m,
                  "must be > mission.min_altitude_m (" + formatValue(min_altitude_m) + ")");

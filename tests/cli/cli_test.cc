@@ -56,10 +56,33 @@ TEST(Cli, BrokenYamlExitsTwoNamingFileAndLine) {
 }
 
 TEST(Cli, BadValueExitsTwoWithTheRule) {
-  const std::string path = writeTemp("bad.yaml", "mission:\n  time_limit_s: -5\n");
+  const std::string path = writeTemp(
+      "bad.yaml", "home: {latitude_deg: 47.1, longitude_deg: 8.5, altitude_amsl_m: 420}\nmission:\n  time_limit_s: -5\n");
   const Outcome r = runVantage("config --check " + path);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.out, "vantage: error: " + path + ":2: mission.time_limit_s = -5: must be > 0\n");
+  EXPECT_EQ(r.out, "vantage: error: " + path + ":3: mission.time_limit_s = -5: must be > 0\n");
+}
+
+TEST(Cli, StrictMissionFilesExitTwoNamingFileAndLine) {
+  const std::string empty = writeTemp("empty.yaml", "# nothing but a comment\n");
+  Outcome r = runVantage("config --check " + empty);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "vantage: error: " + empty +
+                       ": the mission file is empty (no keys): it must be a map of sections (mission, home, map, "
+                       "camera, gain, cost, hull, candidates, paths, area); 'vantage config --print-defaults' "
+                       "prints one\n");
+  const std::string twice = writeTemp("twice.yaml", "mission:\n  time_limit_s: 600\n  time_limit_s: 900\n");
+  r = runVantage("config --check " + twice);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "vantage: error: " + twice + ":3: duplicate key \"mission.time_limit_s\" (first set on line 2)\n");
+  // simulate reads the same way (and keeps the example home: it works in the local frame).
+  r = runVantage("simulate --scene gz_house_1 --config " + twice + " --out " + testing::TempDir() + "/strict_sim");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "vantage: error: " + twice + ":3: duplicate key \"mission.time_limit_s\" (first set on line 2)\n");
+  const std::string huge = writeTemp("huge.yaml", "mission:\n  time_limit_s: 1e308\n");
+  r = runVantage("simulate --scene gz_house_1 --config " + huge + " --out " + testing::TempDir() + "/strict_sim");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "vantage: error: " + huge + ":2: mission.time_limit_s = 1e+308: must be <= 86400 s (24 h)\n");
 }
 
 TEST(Cli, MissingFileIsAnInputError) {

@@ -22,59 +22,17 @@
 #include "io/geodetic.h"
 #include "io/map_io.h"
 #include "io/pcd_io.h"
+#include "tests/cli/replan_test_support.h"
 #include "tests/cli/run_vantage.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using namespace replan_test;
 
-std::string tempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("vantage_replan_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
-
-std::string writeFile(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
-
-std::string readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The gz_house_1 exploration box and a start south of it; small and fast settings.
-const char* kHouseMission =
-    "mission:\n"
-    "  box_min_m: [-10.24, -8.47, 0.0]\n"
-    "  box_max_m: [10.24, 8.47, 9.69]\n"
-    "  start_m: [0.0, -14.0, 0.0]\n"
-    "candidates:\n"
-    "  count: 20\n"
-    "gain:\n"
-    "  rays_per_axis: 8\n";
-
-// Renders one gz_house_1 frame into `dir` (depth.png, depth.json, cloud.ply).
-void renderHouse(const std::string& dir, const std::string& pose, int size_px = 48) {
-  const Outcome r =
-      runVantage("render --scene gz_house_1 --pose " + pose + " --pitch-deg 20 --size " +
-                 std::to_string(size_px) + " --out " + dir);
-  ASSERT_EQ(r.code, 0) << r.out;
-}
-
-// The one line "vantage: error: ..." of a failed command.
-std::string errorLine(const std::string& out) {
-  const auto at = out.find("vantage: error: ");
-  if (at == std::string::npos) return "";
-  const auto end = out.find('\n', at);
-  return out.substr(at + 16, end == std::string::npos ? std::string::npos : end - at - 16);
-}
+// The example home near Bonn, written out: plan and next --out need the file's own home:.
+const char* kExampleHome = "home:\n  latitude_deg: 50.7260\n  longitude_deg: 7.0863\n  altitude_amsl_m: 60.0\n";
 
 nlohmann::json loadJson(const std::string& path) { return nlohmann::json::parse(readBytes(path)); }
 
@@ -117,7 +75,7 @@ TEST(PlanCommand, DefaultsPlanAsTheyAreWithEveryExport) {
 
 TEST(PlanCommand, TheSurveyIsCutForTheReturnHome) {
   const std::string dir = tempDir("plan_short");
-  writeFile(dir + "/m.yaml", "mission:\n  time_limit_s: 300.0\n");
+  writeFile(dir + "/m.yaml", std::string(kExampleHome) + "mission:\n  time_limit_s: 300.0\n");
   const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --out " + dir + "/out");
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json plan = loadJson(dir + "/out/plan.json");
@@ -149,7 +107,7 @@ TEST(PlanCommand, WithAMeshPriorAndNoBoxTheBoxIsThePriorPlusTwoMetres) {
     ply += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) +
            "\n";
   writeFile(dir + "/cube.ply", ply);
-  writeFile(dir + "/m.yaml",
+  writeFile(dir + "/m.yaml", std::string(kExampleHome) +
             "mission:\n  max_views: 3\ncamera:\n  render_image_size_px: 32\n  frame_rate_hz: 0.5\n"
             "candidates:\n  count: 10\ngain:\n  rays_per_axis: 16\n");
   const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir +
@@ -210,7 +168,7 @@ TEST(PlanCommand, AUtmPriorIsPlacedAroundTheHomePoint) {
   for (const auto& f : faces)
     obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
   writeFile(dir + "/utm.obj", obj);
-  writeFile(dir + "/m.yaml",
+  writeFile(dir + "/m.yaml", std::string(kExampleHome) +
             "mission:\n  max_views: 2\ncamera:\n  render_image_size_px: 32\n  frame_rate_hz: 0.5\n"
             "candidates:\n  count: 10\ngain:\n  rays_per_axis: 16\n");
   const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir + "/utm.obj --prior-utm 32N --out " +
@@ -259,7 +217,8 @@ TEST(PlanCommand, AUtmPriorIsPlacedAroundTheHomePoint) {
                                     "the home point"),
             std::string::npos)
       << far.out;
-  const Outcome zone = runVantage("plan --prior " + dir + "/utm.obj --prior-utm 32Q --out " + dir + "/out4");
+  const Outcome zone = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir + "/utm.obj --prior-utm 32Q --out " +
+                                  dir + "/out4");
   EXPECT_EQ(zone.code, 2);
   EXPECT_EQ(errorLine(zone.out), "--prior-utm = \"32Q\": must be a UTM zone of WGS84, 1-60 with N or S (\"32N\"), "
                                  "or EPSG:326zz (north) / EPSG:327zz (south)");
@@ -281,7 +240,7 @@ class PlanRejects : public testing::TestWithParam<BadMission> {};
 TEST_P(PlanRejects, WithItsOwnMessage) {
   const BadMission& c = GetParam();
   const std::string dir = tempDir(std::string("bad_") + c.name);
-  writeFile(dir + "/m.yaml", c.yaml);
+  writeFile(dir + "/m.yaml", std::string(kExampleHome) + c.yaml);
   const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --out " + dir + "/out");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_EQ(errorLine(r.out), c.message) << r.out;
@@ -314,12 +273,57 @@ INSTANTIATE_TEST_SUITE_P(
             "intersect itself"}),
     [](const testing::TestParamInfo<BadMission>& i) { return std::string(i.param.name); });
 
+// Waypoints in WGS84 from the example home near Bonn would be wrong silently: plan (and config
+// --check, which reads as plan) need the file's own home, a flight area needs it for every command.
+TEST(PlanCommand, AMissionMustGiveItsHome) {
+  const std::string dir = tempDir("plan_home");
+  const std::string rule =
+      "a mission for plan must give home: {latitude_deg, longitude_deg, altitude_amsl_m} (the start point's "
+      "WGS84 position); the example home near Bonn is not used";
+  const std::string none = writeFile(dir + "/none.yaml", "mission:\n  time_limit_s: 300.0\n");
+  Outcome r = runVantage("plan --mission " + none + " --out " + dir + "/out");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), none + ": no home: " + rule);
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  r = runVantage("config --check " + none);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), none + ": no home: " + rule);
+  // The printed defaults cut right after "home:" (a truncated copy): still no home.
+  const std::string defaults = runVantage("config --print-defaults", false).out;
+  const auto home_at = defaults.find("\nhome:\n");
+  ASSERT_NE(home_at, std::string::npos);
+  const std::string cut = writeFile(dir + "/cut.yaml", defaults.substr(0, home_at + 7));
+  r = runVantage("plan --mission " + cut + " --out " + dir + "/out");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), cut + ": no home: " + rule);
+  // Part of a home.
+  const std::string part = writeFile(dir + "/part.yaml", "mission:\n  seed: 2\nhome:\n  latitude_deg: 47.1\n");
+  r = runVantage("plan --mission " + part + " --out " + dir + "/out");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), part + ":3: home: lacks longitude_deg, altitude_amsl_m: " + rule);
+  // No mission file at all.
+  r = runVantage("plan --out " + dir + "/out");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), "no mission file: " + rule);
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  // A flight area in lat/lon needs the home for every command, integrate included.
+  renderHouse(dir + "/f", "0,-14,5,90");
+  const std::string area = writeFile(
+      dir + "/area.yaml", "area:\n  polygon_latlon: \"50.725955,7.085945; 50.725955,7.086655; 50.726495,7.086655\"\n");
+  r = runVantage("integrate --map " + dir + "/map --mission " + area + " " + dir + "/f/depth.json");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), area +
+                                  ": no home: a mission with a flight area (area.polygon_latlon) must give home: "
+                                  "{latitude_deg, longitude_deg, altitude_amsl_m} (the start point's WGS84 position); "
+                                  "the example home near Bonn is not used");
+}
+
 TEST(PlanCommand, APolygonGivesTheBoxAndTheGeofence) {
   const std::string dir = tempDir("plan_polygon");
   // About 50 m east-west by 60 m north-south around home (5 m south of it to 55 m north).
   writeFile(
       dir + "/m.yaml",
-      "area:\n  polygon_latlon: \"50.725955,7.085945; 50.725955,7.086655; 50.726495,7.086655; "
+      std::string(kExampleHome) + "area:\n  polygon_latlon: \"50.725955,7.085945; 50.725955,7.086655; 50.726495,7.086655; "
       "50.726495,7.085945\"\n  max_height_m: 20.0\nmission:\n  max_views: 12\n");
   const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --out " + dir + "/out");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -352,7 +356,7 @@ TEST(PlanCommand, APolygonGivesTheBoxAndTheGeofence) {
   writeFile(dir + "/site/area.poly",
             "#saved by Mission Planner 1.3.80\n50.725955 7.085945\n50.725955 7.086655\n50.726495 7.086655\n"
             "50.726495 7.085945\n50.725955 7.085945\n");
-  writeFile(dir + "/site/m.yaml",
+  writeFile(dir + "/site/m.yaml", std::string(kExampleHome) +
             "area:\n  polygon_file: area.poly\n  max_height_m: 20.0\nmission:\n  max_views: 12\n");
   const Outcome check = runVantage("config --check " + dir + "/site/m.yaml");
   EXPECT_EQ(check.code, 0) << check.out;
@@ -379,7 +383,7 @@ TEST(IntegrateCommand, NeedsAMissionToCreateAMap) {
 // One replanning step: render, integrate into a new map, ask for the next view.
 TEST(Replanning, RenderIntegrateNextEndToEnd) {
   const std::string dir = tempDir("e2e");
-  const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
+  const std::string mission = writeFile(dir + "/m.yaml", std::string(kHouseMission) + kExampleHome);
   renderHouse(dir + "/f1", "0,-14,5,90");
   renderHouse(dir + "/f2", "6,-13,5,110");
   Outcome r = runVantage("integrate --map " + dir + "/map --mission " + mission + " " + dir +
@@ -421,6 +425,19 @@ TEST(Replanning, RenderIntegrateNextEndToEnd) {
   for (const auto& w : wps) views += w.at("kind") == "view" ? 1 : 0;
   EXPECT_EQ(views, 2);
   EXPECT_TRUE(fs::exists(dir + "/rest/mission.plan"));
+
+  // Without home: the reply (local frame) is given, the waypoint files (WGS84) are refused.
+  const std::string local = writeFile(dir + "/local.yaml", kHouseMission);
+  r = runVantage("next --map " + dir + "/map --mission " + local + " --state " + dir + "/state.json", false);
+  EXPECT_EQ(r.code, 0) << r.out;
+  r = runVantage("next --map " + dir + "/map --mission " + local + " --state " + dir + "/state.json --out " + dir +
+                 "/rest2");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(errorLine(r.out), local +
+                                  ": no home: a mission for next --out must give home: {latitude_deg, longitude_deg, "
+                                  "altitude_amsl_m} (the start point's WGS84 position); the example home near Bonn is "
+                                  "not used");
+  EXPECT_FALSE(fs::exists(dir + "/rest2"));
 }
 
 // A state from which no return can be planned, or inside the structure, gets no views: the
@@ -551,7 +568,7 @@ TEST(PlanCommand, ASavedMapIsAPrior) {
                        "/f/depth.json")
                 .code,
             0);
-  writeFile(dir + "/small.yaml",
+  writeFile(dir + "/small.yaml", std::string(kExampleHome) +
             "mission:\n  max_views: 2\ncamera:\n  render_image_size_px: 32\n  frame_rate_hz: 0.5\n"
             "candidates:\n  count: 10\ngain:\n  rays_per_axis: 16\n");
   const Outcome r = runVantage("plan --mission " + dir + "/small.yaml --prior " + dir +
@@ -562,7 +579,7 @@ TEST(PlanCommand, ASavedMapIsAPrior) {
   // A map file that is not one: exit 3.
   writeFile(dir + "/bad.vmap", "junk");
   writeFile(dir + "/bad.ot", "junk");
-  const Outcome bad = runVantage("plan --prior " + dir + "/bad.ot --out " + dir + "/out2");
+  const Outcome bad = runVantage("plan --mission " + dir + "/small.yaml --prior " + dir + "/bad.ot --out " + dir + "/out2");
   EXPECT_EQ(bad.code, 3) << bad.out;
   EXPECT_NE(errorLine(bad.out).find(dir + "/bad."), std::string::npos) << bad.out;
 }
@@ -601,60 +618,6 @@ TEST(NextCommand, RejectsBadStatesAndBadMaps) {
   EXPECT_NE(errorLine(r.out).find(dir + "/foreign."), std::string::npos) << r.out;
 }
 
-// A session child process with pipes on its stdin and stdout.
-struct Session {
-  pid_t pid = -1;
-  int to = -1, from = -1;
-  std::string buffered;
-
-  explicit Session(const std::vector<std::string>& args) {
-    int in[2], out[2];
-    if (pipe(in) != 0 || pipe(out) != 0) return;
-    pid = fork();
-    if (pid == 0) {
-      dup2(in[0], 0);
-      dup2(out[1], 1);
-      close(in[1]);
-      close(out[0]);
-      std::vector<char*> argv;
-      argv.push_back(const_cast<char*>(VANTAGE_BINARY));
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(VANTAGE_BINARY, argv.data());
-      _exit(127);
-    }
-    close(in[0]);
-    close(out[1]);
-    to = in[1];
-    from = out[0];
-  }
-  void send(const std::string& line) {
-    const std::string l = line + "\n";
-    ASSERT_EQ(write(to, l.data(), l.size()), static_cast<ssize_t>(l.size()));
-  }
-  std::string readLine() {
-    while (true) {
-      const auto nl = buffered.find('\n');
-      if (nl != std::string::npos) {
-        std::string line = buffered.substr(0, nl);
-        buffered.erase(0, nl + 1);
-        return line;
-      }
-      char buf[4096];
-      const ssize_t n = read(from, buf, sizeof buf);
-      if (n <= 0) return "";
-      buffered.append(buf, static_cast<std::size_t>(n));
-    }
-  }
-  int finish() {
-    close(to);
-    close(from);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return status;
-  }
-};
-
 TEST(SessionCommand, ResumesAfterBeingKilled) {
   const std::string dir = tempDir("session");
   const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
@@ -684,8 +647,9 @@ TEST(SessionCommand, ResumesAfterBeingKilled) {
                        "/f1/depth.png " + dir + "/f2/cloud.ply")
                 .code,
             0);
+  EXPECT_EQ(readBytes(dir + "/map.vmap"), readBytes(dir + "/ref.vmap"));
   EXPECT_EQ(readBytes(dir + "/map.ot"), readBytes(dir + "/ref.ot"));
-  EXPECT_TRUE(fs::exists(dir + "/map.ot.prev"));  // the previous checkpoint
+  EXPECT_TRUE(fs::exists(dir + "/map.prev.vmap"));  // the previous checkpoint
   {
     Session s({"session", "--map", dir + "/map", "--mission", mission});
     const nlohmann::json ready = nlohmann::json::parse(s.readLine());

@@ -319,5 +319,56 @@ TEST(MapUpdater, RejectsBadFrames) {
   EXPECT_THROW(u.integrate(g, c), InputError);
 }
 
+TEST(MapUpdater, FarEndPointsAreMaxRangeRaysInTheirDirection) {
+  // Before: an end point more than 2^20 voxels away overflowed the packed key and cleared voxels
+  // in the wrong direction. Now any far point is a max-range ray along its own direction, the
+  // same update as a point just beyond the max range in that direction.
+  MapOptions m;
+  CameraOptions c;
+  const Eigen::Vector3d origin(0.25, 0.25, 3.25);
+  for (const Eigen::Vector3f& dir : {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(-0.6f, 0.8f, 0),
+                                    Eigen::Vector3f(0, -0.6f, -0.8f)}) {
+    PointCloudFrame near, far;
+    near.origin_m = far.origin_m = origin;
+    near.max_range_m = far.max_range_m = 3.0;
+    near.points_m = {origin.cast<float>() + 10.0f * dir};
+    for (float r : {6e5f, 3e7f, 1e30f, 3e38f}) far.points_m.push_back(origin.cast<float>() + r * dir);
+    VoxelGrid a(smallBox(), m), b(smallBox(), m);
+    MapUpdater u(m, c);
+    u.integrate(a, near);
+    u.integrate(b, far);
+    EXPECT_EQ(countState(a, VoxelState::Occupied), 0);
+    EXPECT_GE(countState(a, VoxelState::Free), 4);
+    EXPECT_TRUE(a == b) << "direction " << dir.transpose();
+  }
+  // A depth frame whose depths are huge (1e30 m): max-range rays, no overflow.
+  VoxelGrid a(smallBox(), m), b(smallBox(), m);
+  MapUpdater u(m, c);
+  DepthFrame f = downFrame(3, 2.0, 1e30f);
+  f.max_range_m = 4.0;
+  u.integrate(a, f);
+  f.depth_m.assign(f.depth_m.size(), 30.0f);
+  u.integrate(b, f);
+  EXPECT_EQ(countState(a, VoxelState::Occupied), 0);
+  EXPECT_TRUE(a == b);
+}
+
+TEST(MapUpdater, ASensorFarFromTheBoxIsRefused) {
+  MapOptions m;
+  VoxelGrid g(smallBox(), m);
+  MapUpdater u(m, CameraOptions{});
+  PointCloudFrame c;
+  c.origin_m = Eigen::Vector3d(1e12, 0, 0);
+  c.max_range_m = 1e15;
+  c.points_m = {Eigen::Vector3f(0, 0, 1)};
+  try {
+    u.integrate(g, c);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("m from the map's box: more than 2^16 voxels"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace vantage

@@ -66,15 +66,26 @@ TEST_F(MapIoTest, RoundTripIsBitForBit) {
 TEST_F(MapIoTest, KeepsPreviousCheckpoint) {
   const std::string stem = (dir_ / "map").string();
   saveMap(state(), stem);
+  EXPECT_FALSE(fs::exists(stem + ".prev.vmap"));  // nothing to keep on the first save
   const std::string first = slurp(stem + ".vmap");
   VoxelGrid changed = state();
   changed.setLogOdds(0, logit(0.3));
   saveMap(changed, stem);
-  EXPECT_EQ(slurp(stem + ".vmap.prev"), first);
-  EXPECT_TRUE(fs::exists(stem + ".ot.prev"));
+  EXPECT_EQ(slurp(stem + ".prev.vmap"), first);
   EXPECT_TRUE(loadMap(stem) == changed);
+  EXPECT_TRUE(loadMap(previousMapStem(stem)) == state());  // the previous checkpoint is a map
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(MapIoTest, TheVmapAloneIsTheMap) {
+  // Loading never reads the .ot: a missing or stale one changes nothing.
+  const std::string stem = (dir_ / "map").string();
+  saveMap(state(), stem);
+  fs::remove(stem + ".ot");
+  EXPECT_TRUE(loadMap(stem) == state());
+  spit(stem + ".ot", "stale");
+  EXPECT_TRUE(loadMap(stem + ".ot") == state());
 }
 
 TEST_F(MapIoTest, RejectsTruncatedFiles) {
@@ -86,15 +97,13 @@ TEST_F(MapIoTest, RejectsTruncatedFiles) {
   EXPECT_NE(e1.find(stem + ".vmap is truncated"), std::string::npos) << e1;
   spit(stem + ".vmap", vmap.substr(0, 10));
   EXPECT_NE(loadError(stem).find("truncated"), std::string::npos);
-  spit(stem + ".vmap", vmap);
-  const std::string ot = slurp(stem + ".ot");
-  spit(stem + ".ot", ot.substr(0, ot.size() - 100));
+  // Cut inside the embedded octree (it starts after the 100-byte header and its size).
+  spit(stem + ".vmap", vmap.substr(0, 200));
   const std::string e2 = loadError(stem);
-  EXPECT_NE(e2.find(stem + ".ot has "), std::string::npos) << e2;
   EXPECT_NE(e2.find("truncated"), std::string::npos) << e2;
 }
 
-TEST_F(MapIoTest, RejectsUnknownVersionCorruptionAndMismatchedPair) {
+TEST_F(MapIoTest, RejectsUnknownVersionAndCorruption) {
   const std::string stem = (dir_ / "map").string();
   saveMap(state(), stem);
   std::string vmap = slurp(stem + ".vmap");
@@ -102,17 +111,49 @@ TEST_F(MapIoTest, RejectsUnknownVersionCorruptionAndMismatchedPair) {
   bad[8] = 99;  // version field after the 8-byte magic
   bad[9] = bad[10] = bad[11] = 0;
   spit(stem + ".vmap", bad);
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads version 1");
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads versions 1 and 2");
   bad = vmap;
   bad[bad.size() / 2] ^= 0x5a;
   spit(stem + ".vmap", bad);
   EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap is corrupt (checksum mismatch)");
-  spit(stem + ".vmap", vmap);
-  std::string ot = slurp(stem + ".ot");
-  ot[ot.size() - 5] ^= 0x5a;
-  spit(stem + ".ot", ot);
-  EXPECT_NE(loadError(stem).find("does not match"), std::string::npos);
+  bad = vmap;
+  bad[150] ^= 0x5a;  // inside the embedded octree
+  spit(stem + ".vmap", bad);
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap is corrupt (checksum mismatch)");
   EXPECT_NE(loadError((dir_ / "missing").string()).find("cannot open map file"), std::string::npos);
+}
+
+TEST_F(MapIoTest, AFailedLoadNamesThePreviousCheckpoint) {
+  const std::string stem = (dir_ / "map").string();
+  saveMap(state(), stem);
+  saveMap(state(), stem);
+  spit(stem + ".vmap", "garbage");
+  const std::string e = loadError(stem);
+  EXPECT_NE(e.find("the previous checkpoint " + stem + ".prev.vmap is beside it: give --map " + stem + ".prev"),
+            std::string::npos)
+      << e;
+}
+
+TEST_F(MapIoTest, ReadsAVersion1Map) {
+  // Two files, the .vmap holding the size and hash of the .ot (tests/data/map_v1/README.md).
+  const std::string v1 = std::string(VANTAGE_TEST_DATA_DIR) + "/map_v1";
+  fs::copy(v1, dir_ / "v1");
+  const std::string stem = (dir_ / "v1" / "map").string();
+  const VoxelGrid g = loadMap(stem);
+  EXPECT_GT(g.numSlots(), 0);
+  std::int64_t known = 0;
+  for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
+  EXPECT_GT(known, 0);
+  saveMap(g, stem);  // rewritten as version 2, the same state
+  EXPECT_TRUE(loadMap(stem) == g);
+  // A version 1 .vmap checks the .ot beside it.
+  fs::copy(v1 + "/map.vmap", dir_ / "old.vmap");
+  std::string ot = slurp(v1 + "/map.ot");
+  ot[ot.size() - 5] ^= 0x5a;
+  spit(dir_ / "old.ot", ot);
+  EXPECT_NE(loadError((dir_ / "old").string()).find("does not match"), std::string::npos);
+  spit(dir_ / "old.ot", ot.substr(0, 100));
+  EXPECT_NE(loadError((dir_ / "old").string()).find("truncated"), std::string::npos);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // End-to-end missions on an analytic scene (a box building), small settings so they run fast.
 #include "mission/explorer.h"
 
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -283,6 +285,28 @@ TEST(Explorer, ADecisionOnAFullyKnownMapSaysExplored) {
   EXPECT_STREQ(decisionStatusName(d.status), "explored");
   EXPECT_NE(d.message.find("worth"), std::string::npos) << d.message;
   EXPECT_FALSE(d.ranked.empty());
+}
+
+TEST(Explorer, AScoringThreadsExceptionReachesTheCaller) {
+  // Before: an exception in a scoring thread called std::terminate. Each thread count, each
+  // candidate: the exception comes out of decideNext, and the explorer decides again after.
+  const Config c = smallConfig();
+  for (int threads : {1, 2, 4}) {
+    Explorer e(c, VoxelGrid(c.mission.box, c.map), threads);
+    VehicleState state;
+    state.position_m = Eigen::Vector3d(0, -10.5, 6);
+    testing::setScoreHook([](int candidate) {
+      if (candidate == 3) throw std::runtime_error("scoring failed at candidate 3");
+    });
+    try {
+      e.decideNext(state);
+      ADD_FAILURE() << "expected the worker's exception";
+    } catch (const std::runtime_error& err) {
+      EXPECT_STREQ(err.what(), "scoring failed at candidate 3");
+    }
+    testing::setScoreHook(nullptr);
+    EXPECT_EQ(e.decideNext(state).status, DecisionStatus::Ok) << threads << " threads";
+  }
 }
 
 // The small scene with a view budget that never binds: time ends the mission.
