@@ -10,6 +10,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -215,6 +217,47 @@ TEST(MapSafety, AFullDiskDuringIntegrateLeavesTheLastCheckpoint) {
   fs::remove(disk.dir + "/filler");
   ASSERT_EQ(runVantage("integrate -q --map " + map + " " + houseFrames()[1]).code, 0);
   EXPECT_EQ(readBytes(map + ".vmap"), refs[2]);
+}
+
+// Every file under `dir` with its bytes.
+std::map<std::string, std::string> folderContents(const std::string& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = readBytes(e.path().string());
+  return out;
+}
+
+TEST(MapSafety, APlanOnAFullDiskLeavesThePreviousSetWhole) {
+  // Before: the new .plan, .waypoints, .kml and .geojson beside the old .kmz, Litchi CSV,
+  // plan.json and timeline.csv.
+  const std::string dir = tempDir("plan_full_disk");
+  const std::string home = "home:\n  latitude_deg: 50.7260\n  longitude_deg: 7.0863\n  altitude_amsl_m: 60.0\n";
+  const std::string m1 = writeFile(dir + "/m1.yaml", home + "mission:\n  time_limit_s: 300.0\n");
+  const std::string m2 = writeFile(dir + "/m2.yaml", home + "mission:\n  time_limit_s: 600.0\n");
+  fs::create_directories(dir + "/disk");
+  const SmallDisk disk(dir + "/disk");
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
+  const std::string out = disk.dir + "/out";
+  ASSERT_EQ(runVantage("plan --mission " + m1 + " --out " + out).code, 0);
+  std::ofstream(out + "/notes.txt") << "the operator's own file";
+  const auto before = folderContents(out);
+  ASSERT_GE(before.size(), 9u);
+  std::int64_t set_bytes = 0;
+  for (const auto& [name, bytes] : before) set_bytes += static_cast<std::int64_t>(bytes.size());
+  for (const double part : {0.1, 0.5, 0.9}) {  // the disk fills at different files of the set
+    disk.leaveFree(static_cast<std::int64_t>(part * static_cast<double>(set_bytes)));
+    const Outcome r = runVantage("plan --mission " + m2 + " --out " + out);
+    EXPECT_EQ(r.code, 3) << r.out;
+    EXPECT_NE(errorLine(r.out).find("No space left on device"), std::string::npos) << r.out;
+    EXPECT_EQ(folderContents(out), before) << "disk filled at " << part << " of the set";
+    for (const auto& e : fs::directory_iterator(disk.dir))
+      EXPECT_EQ(e.path().filename().string().find("out.tmp."), std::string::npos) << e.path();
+  }
+  fs::remove(disk.dir + "/filler");
+  ASSERT_EQ(runVantage("plan --mission " + m2 + " --out " + out).code, 0);
+  const auto after = folderContents(out);
+  EXPECT_NE(after.at("plan.json"), before.at("plan.json"));
+  EXPECT_EQ(after.at("notes.txt"), "the operator's own file");
 }
 
 TEST(MapSafety, IntegrateChecksTheMapFolderBeforeTheWork) {
