@@ -8,7 +8,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DVANTAGE_WERROR=ON
 endif
 
-.PHONY: deps build test demo bench test-sanitize format clean
+.PHONY: deps build test demo bench test-sanitize fuzz-build fuzz fuzz-smoke format clean
 
 # Installs only the packages that are missing (idempotent; needs root for apt-get).
 deps:
@@ -42,8 +42,25 @@ test-sanitize: deps
 	cmake --build --preset sanitize -j $(JOBS)
 	ctest --preset sanitize -j $(JOBS)
 
+# libFuzzer targets of the parsers (docs/fuzzing.md): clang, ASan + UBSan, only the parsers' files.
+FUZZ_BUILD ?= build-fuzz
+fuzz-build: deps
+	CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Debug -DVANTAGE_FUZZ=ON \
+	  -DVANTAGE_BUILD_TESTS=OFF -DVANTAGE_BUILD_BENCHMARKS=OFF -DCGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE=TRUE \
+	  $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD) --target fuzz_all -j $(JOBS)
+
+# Every target for FUZZ_SECONDS each; what they find stays in $(FUZZ_BUILD)/corpus/.
+fuzz: FUZZ_SECONDS ?= 60
+fuzz: fuzz-build
+	tests/fuzz/run_fuzzers.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+fuzz-smoke: FUZZ_SECONDS ?= 10
+fuzz-smoke: fuzz-build
+	tests/fuzz/run_fuzzers.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')
 
 clean:
-	rm -rf $(BUILD) build-sanitize
+	rm -rf $(BUILD) build-sanitize $(FUZZ_BUILD)

@@ -41,12 +41,20 @@ void occupancyFromOcTree(const octomap::OcTree& tree, VoxelGrid& grid) {
   std::vector<float> log_odds(static_cast<std::size_t>(grid.size()), 0.0f);
   std::vector<std::uint8_t> state(log_odds.size(), static_cast<std::uint8_t>(VoxelState::Unknown));
   const float thr = grid.occupiedThresholdLogOdds();
+  // toOcTree's values are clamped by OctoMap, in float, to the map's clamping range.
+  const float lo = octomap::logodds(grid.options().clamp_min);
+  const float hi = octomap::logodds(grid.options().clamp_max);
   for (std::int64_t i = 0; i < grid.size(); ++i) {
     octomap::OcTreeKey key;
     if (!tree.coordToKeyChecked(toPoint(grid.center(i)), key)) continue;
     const octomap::OcTreeNode* node = tree.search(key);
     if (node == nullptr) continue;
     const float l = node->getLogOdds();
+    if (!(l >= lo && l <= hi))
+      throw InputError("the octree's node of map voxel " + std::to_string(i) + " at " +
+                       formatValue(grid.center(i)) + " holds log-odds " + formatValue(l) +
+                       ", outside the map's clamping range [" + formatValue(lo) + ", " +
+                       formatValue(hi) + "] (map.clamp_min, map.clamp_max): a corrupt octree");
     log_odds[i] = l;
     state[i] = static_cast<std::uint8_t>(l > thr ? VoxelState::Occupied : VoxelState::Free);
   }

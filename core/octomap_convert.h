@@ -17,7 +17,8 @@ namespace vantage {
 std::unique_ptr<octomap::OcTree> toOcTree(const VoxelGrid& grid);
 // Sets every voxel of `grid` from the tree: no node -> unknown (log-odds 0), else the node's
 // log-odds (state by the grid's threshold). Surface data is left as it is. InputError when the
-// tree's resolution differs from the grid's voxel size.
+// tree's resolution differs from the grid's voxel size, or when a node's log-odds is not in the
+// map's clamping range (toOcTree never writes one: a corrupt octree).
 void occupancyFromOcTree(const octomap::OcTree& tree, VoxelGrid& grid);
 
 }  // namespace vantage

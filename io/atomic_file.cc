@@ -83,6 +83,10 @@ std::string readFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
+  // A device (/dev/zero, /dev/urandom) could be read forever: files and pipes only.
+  if (std::filesystem::is_character_file(path, ec) || std::filesystem::is_block_file(path, ec) ||
+      std::filesystem::is_socket(path, ec))
+    throw InputError(path + ": is a device or a socket, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read: " + std::strerror(errno));
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

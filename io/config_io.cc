@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
@@ -158,19 +159,58 @@ struct SectionLister {
   }
 };
 
+// Counts the documents of a YAML text with yaml-cpp's event parser, noting where the second one
+// starts. A document without a single node ends the count: yaml-cpp 0.7's LoadAll (and a plain
+// HandleNextDocument loop) never returns on some inputs as small as "," (jbeder/yaml-cpp#1040,
+// fixed upstream by #1319 the same way); real second documents always hold a node.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  int documents = 0, nodes_in_document = 0;
+  YAML::Mark second;  // the first node of the second document
+  void OnDocumentStart(const YAML::Mark&) override {
+    ++documents;
+    nodes_in_document = 0;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { node(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& m) {
+    if (documents == 2 && nodes_in_document == 0) second = m;
+    ++nodes_in_document;
+  }
+};
+
 // The one YAML document of `text` (Null when there is none). yaml-cpp's Load would read the first
 // of several documents and drop the rest silently.
 YAML::Node parseYaml(const std::string& text, const std::string& name) {
-  std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (counter.documents < 2 && parser.HandleNextDocument(counter) && counter.nodes_in_document > 0) {
+    }
+    if (counter.documents >= 2 && counter.nodes_in_document > 0) {
+      const bool marker = text.find("---") != std::string::npos || text.find("...") != std::string::npos;
+      throw ConfigError(name + ":" + std::to_string(counter.second.line + 1) +
+                        (marker ? ": a second YAML document (after '---'): a mission file is one document"
+                                : ": invalid YAML: the parser reads a second document here (a stray ',', ']' "
+                                  "or '}'?): a mission file is one document"));
+    }
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }
-  if (documents.size() > 1)
-    throw ConfigError(name + ":" + std::to_string(documents[1].Mark().line + 1) +
-                      ": a second YAML document (after '---'): a mission file is one document");
-  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 std::string kindOf(const YAML::Node& node) {

@@ -74,9 +74,32 @@ std::vector<LatLon> ringFromJson(const nlohmann::json& ring, const std::string& 
   return out;
 }
 
+// The member `key` of `j` when it is a string, else "" (absent, or of another type).
+std::string stringMember(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+// The member `key` of the object `j` as an array (absent: empty). InputError naming `where` when
+// it is there and not an array.
+nlohmann::json arrayMember(const nlohmann::json& j, const char* key, const std::string& where) {
+  const auto it = j.find(key);
+  if (it == j.end()) return nlohmann::json::array();
+  if (!it->is_array()) throw InputError(where + " is not an array (got " + it->type_name() + ")");
+  return *it;
+}
+
+// GeoJSON nests geometries at most in a FeatureCollection, a Feature and a GeometryCollection;
+// the search recurses, so it stops well before the stack would end.
+constexpr int kMaxGeoJsonDepth = 32;
+
 // Depth-first search for the first Polygon / MultiPolygon geometry.
-bool findGeoJsonRing(const nlohmann::json& j, const std::string& origin, std::vector<LatLon>& out) {
+bool findGeoJsonRing(const nlohmann::json& j, const std::string& origin, std::vector<LatLon>& out,
+                     int depth = 0) {
   if (!j.is_object()) return false;
+  if (depth > kMaxGeoJsonDepth)
+    throw InputError(origin + ": Features and collections nested more than " +
+                     std::to_string(kMaxGeoJsonDepth) + " deep");
   const auto type = j.find("type");
   if (type == j.end() || !type->is_string()) return false;
   const std::string t = type->get<std::string>();
@@ -84,18 +107,18 @@ bool findGeoJsonRing(const nlohmann::json& j, const std::string& origin, std::ve
     const auto features = j.find("features");
     if (features == j.end() || !features->is_array()) return false;
     for (const auto& f : *features)
-      if (findGeoJsonRing(f, origin, out)) return true;
+      if (findGeoJsonRing(f, origin, out, depth + 1)) return true;
     return false;
   }
   if (t == "Feature") {
     const auto g = j.find("geometry");
-    return g != j.end() && findGeoJsonRing(*g, origin, out);
+    return g != j.end() && findGeoJsonRing(*g, origin, out, depth + 1);
   }
   if (t == "GeometryCollection") {
     const auto gs = j.find("geometries");
     if (gs == j.end() || !gs->is_array()) return false;
     for (const auto& g : *gs)
-      if (findGeoJsonRing(g, origin, out)) return true;
+      if (findGeoJsonRing(g, origin, out, depth + 1)) return true;
     return false;
   }
   const auto coords = j.find("coordinates");
@@ -205,7 +228,7 @@ std::vector<LatLon> parseGeoJsonPolygon(const std::string& text, const std::stri
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, out_of_range (1e999)
     throw InputError(origin + ": not valid JSON: " + e.what());
   }
   std::vector<LatLon> out;
@@ -219,16 +242,17 @@ std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string&
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, out_of_range (1e999)
     throw InputError(origin + ": not valid JSON: " + e.what());
   }
-  if (!j.is_object() || j.value("fileType", std::string()) != "Plan")
+  if (!j.is_object() || stringMember(j, "fileType") != "Plan")
     throw InputError(origin + ": not a QGroundControl plan (fileType is not \"Plan\")");
   // The geofence: inclusion polygons and circles; an exclusion zone cannot be kept.
   std::vector<std::pair<std::string, std::vector<LatLon>>> fences;
   const json fence = j.value("geoFence", json::object());
   for (const char* kind : {"polygons", "circles"}) {
-    const json list = fence.is_object() ? fence.value(kind, json::array()) : json::array();
+    const json list =
+        fence.is_object() ? arrayMember(fence, kind, origin + ": geoFence." + kind) : json::array();
     for (std::size_t k = 0; k < list.size(); ++k) {
       const std::string where = origin + ": geoFence." + kind + "[" + std::to_string(k) + "]";
       const json& f = list[k];
@@ -260,9 +284,10 @@ std::vector<LatLon> parseQgcPlanArea(const std::string& text, const std::string&
   // No geofence: the area of the plan's one survey or structure scan.
   std::vector<std::vector<LatLon>> areas;
   const json mission = j.value("mission", json::object());
-  const json items = mission.is_object() ? mission.value("items", json::array()) : json::array();
+  const json items = mission.is_object() ? arrayMember(mission, "items", origin + ": mission.items")
+                                         : json::array();
   for (std::size_t k = 0; k < items.size(); ++k)
-    if (items[k].is_object() && items[k].value("type", std::string()) == "ComplexItem" &&
+    if (items[k].is_object() && stringMember(items[k], "type") == "ComplexItem" &&
         items[k].contains("polygon"))
       areas.push_back(ringFromJson(items[k].at("polygon"),
                                    origin + ": mission.items[" + std::to_string(k) + "].polygon", true));

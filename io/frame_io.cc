@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/json_message.h"
 #include "io/mesh_io.h"
 
 namespace vantage::io {
@@ -123,6 +124,15 @@ bool decodePng16(const std::string& bytes, int& w, int& h, std::vector<std::uint
             std::to_string(color);
     return false;
   }
+  // Rows of 2 bytes per pixel and a filter byte, deflated: at most 1032 times the file's bytes.
+  if (static_cast<std::uint64_t>(height) * (2 * static_cast<std::uint64_t>(width) + 1) >
+      1032 * static_cast<std::uint64_t>(bytes.size())) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    error = "the header declares " + std::to_string(width) + "x" + std::to_string(height) +
+            " pixels, more than " + std::to_string(bytes.size()) +
+            " bytes can hold (deflate expands at most 1032 times)";
+    return false;
+  }
   w = static_cast<int>(width);
   h = static_cast<int>(height);
   raw.resize(static_cast<std::size_t>(w) * h * 2);
@@ -159,12 +169,12 @@ class JsonFields {
   int positiveInt(const std::string& field) const {
     const json& j = node(field);
     if (!j.is_number_integer() || j.get<long long>() < 1 || j.get<long long>() > 65535)
-      fail(field, "must be an integer in [1, 65535] (got " + j.dump() + ")");
+      fail(field, "must be an integer in [1, 65535] (got " + detail::jsonForMessage(j) + ")");
     return j.get<int>();
   }
   std::string text(const std::string& field) const {
     const json& j = node(field);
-    if (!j.is_string()) fail(field, "must be a string (got " + j.dump() + ")");
+    if (!j.is_string()) fail(field, "must be a string (got " + detail::jsonForMessage(j) + ")");
     return j.get<std::string>();
   }
   std::vector<double> numbers(const std::string& field, std::size_t n) const {
@@ -181,7 +191,7 @@ class JsonFields {
  private:
   double toNumber(const std::string& field, const json& j) const {
     if (j.is_null()) fail(field, "is not a finite number (got null; NaN is written as null)");
-    if (!j.is_number()) fail(field, "must be a number (got " + j.dump() + ")");
+    if (!j.is_number()) fail(field, "must be a number (got " + detail::jsonForMessage(j) + ")");
     const double v = j.get<double>();
     if (!std::isfinite(v)) fail(field, "is not a finite number");
     return v;

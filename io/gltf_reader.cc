@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/json_message.h"
 #include "io/little_endian.h"
 
 #if __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
@@ -122,14 +123,15 @@ class GltfFile {
   std::int64_t integer(const json& v, const std::string& where, std::int64_t lo,
                        std::int64_t hi) const {
     if (!v.is_number_integer() || v.get<std::int64_t>() < lo || v.get<std::int64_t>() > hi)
-      fail(where, v.dump() + " is not an integer in [" + std::to_string(lo) + ", " +
+      fail(where, jsonForMessage(v) + " is not an integer in [" + std::to_string(lo) + ", " +
                       std::to_string(hi) + "]");
     return v.get<std::int64_t>();
   }
   // An index into the top-level array `key`.
   std::size_t indexInto(const json& v, const char* key, const std::string& where) const {
     const auto n = static_cast<std::int64_t>(array(key).size());
-    if (n == 0) fail(where, v.dump() + " refers to " + key + ", which is empty or missing");
+    if (n == 0)
+      fail(where, jsonForMessage(v) + " refers to " + key + ", which is empty or missing");
     return static_cast<std::size_t>(integer(v, where, 0, n - 1));
   }
   std::int64_t optionalInteger(const json& obj, const char* key, const std::string& where,
@@ -145,7 +147,7 @@ class GltfFile {
     std::vector<double> out;
     for (const auto& x : a) {
       if (!x.is_number() || !std::isfinite(x.get<double>()))
-        fail(where + "." + key, x.dump() + " is not a finite number");
+        fail(where + "." + key, jsonForMessage(x) + " is not a finite number");
       out.push_back(x.get<double>());
     }
     return out;
@@ -188,20 +190,20 @@ class GltfFile {
     }
     try {
       doc_ = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, out_of_range (1e999)
       throw InputError(path_ + ": the glTF JSON does not parse: " + e.what());
     }
     if (!doc_.is_object()) throw InputError(path_ + ": the glTF JSON is not an object");
     const json& asset = member(doc_, "asset", "the glTF JSON");
     const json& version = member(asset, "version", "asset");
     if (!version.is_string() || version.get<std::string>().rfind("2", 0) != 0)
-      fail("asset.version", version.dump() + ": only glTF 2.0 is read");
+      fail("asset.version", jsonForMessage(version) + ": only glTF 2.0 is read");
     buffers_.resize(array("buffers").size());
   }
 
   void checkExtensions() const {
     for (const auto& e : array("extensionsRequired")) {
-      const std::string name = e.is_string() ? e.get<std::string>() : e.dump();
+      const std::string name = e.is_string() ? e.get<std::string>() : jsonForMessage(e);
       if (extensionReadable(name)) continue;
       const bool compressed =
           name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression";
@@ -242,6 +244,14 @@ class GltfFile {
                       std::to_string(bytes.size()) + " bytes are there");
     buffers_[b] = std::move(bytes);
     return *buffers_[b];
+  }
+
+  // The bytes of the file and of all its buffers (each read once).
+  std::int64_t bytesHeld() {
+    auto n = static_cast<std::int64_t>(data_.size());
+    for (std::size_t b = 0; b < buffers_.size(); ++b)
+      n += static_cast<std::int64_t>(buffer(b).size());
+    return n;
   }
 
   // The bytes of bufferViews[v] as (pointer, length, stride or 0).
@@ -305,10 +315,10 @@ class GltfFile {
         return load<float>(p);
     }
   }
-  // Reads `count` elements of `components` values each, packed or with a stride, from a view.
-  void readElements(const View& view, std::int64_t offset, std::int64_t count, int components,
-                    std::int64_t type, bool normalized, std::int64_t stride,
-                    const std::string& where, double* out) const {
+  // InputError unless `count` elements of `components` values each, packed or with a stride,
+  // from byte `offset` fit in the view.
+  void requireFit(const View& view, std::int64_t offset, std::int64_t count, int components,
+                  std::int64_t type, std::int64_t stride, const std::string& where) const {
     const std::int64_t size = components * componentSize(type);
     if (stride == 0) stride = size;
     if (count > 0 && offset + stride * (count - 1) + size > view.length)
@@ -316,6 +326,13 @@ class GltfFile {
                       " bytes from byte " + std::to_string(offset) +
                       " do not fit in their bufferView (" + std::to_string(view.length) +
                       " bytes)");
+  }
+  // Reads `count` elements of `components` values each, packed or with a stride, from a view.
+  void readElements(const View& view, std::int64_t offset, std::int64_t count, int components,
+                    std::int64_t type, bool normalized, std::int64_t stride,
+                    const std::string& where, double* out) const {
+    requireFit(view, offset, count, components, type, stride, where);
+    if (stride == 0) stride = components * componentSize(type);
     for (std::int64_t k = 0; k < count; ++k)
       for (int c = 0; c < components; ++c)
         out[k * components + c] =
@@ -330,7 +347,7 @@ class GltfFile {
     const json& acc = array("accessors")[a];
     const json& type_name = member(acc, "type", w);
     if (type_name != want)
-      fail(w + ".type", type_name.dump() + ", expected \"" + want + "\" for " + where);
+      fail(w + ".type", jsonForMessage(type_name) + ", expected \"" + want + "\" for " + where);
     const std::string type_want = want;
     const int components = type_want == "VEC4" ? 4 : (type_want == "VEC3" ? 3 : 1);
     const std::int64_t type =
@@ -342,12 +359,24 @@ class GltfFile {
     if (cached != cache_.end()) return cached->second;
     const bool normalized = acc.contains("normalized") && acc.at("normalized") == true;
     const std::int64_t count = integer(member(acc, "count", w), w + ".count", 1, INT32_MAX);
-    std::vector<double> values(static_cast<std::size_t>(count * components), 0.0);
+    // The values are allocated once their bytes are known to be there: in the bufferView, or, for
+    // the zeros of an accessor without one, as many in the file and its buffers.
+    std::optional<View> view;
+    std::int64_t offset = 0;
     if (acc.contains("bufferView")) {
-      const View view = bufferView(acc.at("bufferView"), w + ".bufferView");
-      readElements(view, optionalInteger(acc, "byteOffset", w, 0), count, components, type,
-                   normalized, view.stride, w, values.data());
+      view = bufferView(acc.at("bufferView"), w + ".bufferView");
+      offset = optionalInteger(acc, "byteOffset", w, 0);
+      requireFit(*view, offset, count, components, type, view->stride, w);
+    } else if (count * components * componentSize(type) > bytesHeld()) {
+      fail(w + ".count", std::to_string(count) + " elements without a bufferView: more bytes (" +
+                             std::to_string(count * components * componentSize(type)) +
+                             ") than the file and its buffers hold (" +
+                             std::to_string(bytesHeld()) + ")");
     }
+    std::vector<double> values(static_cast<std::size_t>(count * components), 0.0);
+    if (view)
+      readElements(*view, offset, count, components, type, normalized, view->stride, w,
+                   values.data());
     if (acc.contains("sparse")) {
       const std::string ws = w + ".sparse";
       const json& sparse = acc.at("sparse");

@@ -302,6 +302,7 @@ VoxelGrid loadMapFile(const std::string& stem) {
   std::istringstream ot_in(ot);
   std::string line, id;
   double res = 0;
+  long long nodes = -1;
   bool data = false;
   if (!std::getline(ot_in, line) || line.rfind("# Octomap OcTree file", 0) != 0)
     throw InputError("map file " + octree_file + " does not hold an OctoMap .ot octree");
@@ -311,6 +312,7 @@ VoxelGrid loadMapFile(const std::string& stem) {
     fields >> token;
     if (token == "id") fields >> id;
     if (token == "res") fields >> res;
+    if (token == "size") fields >> nodes;
     if (token == "data") {
       data = true;
       break;
@@ -319,7 +321,7 @@ VoxelGrid loadMapFile(const std::string& stem) {
   if (!data || id != "OcTree" || !(res > 0))
     throw InputError("map file " + octree_file + " does not hold an OctoMap OcTree (id \"" + id + "\")");
   auto tree = std::make_unique<octomap::OcTree>(res);
-  tree->readData(ot_in);
+  if (nodes != 0) tree->readData(ot_in);  // an empty tree (a map before its first frame) has no data
   if (!ot_in) throw InputError("map file " + octree_file + " is truncated or corrupt (octree data)");
   occupancyFromOcTree(*tree, grid);
   grid.restore(grid.logOddsArray(), grid.stateArray(), std::move(slot_voxel), std::move(cov),

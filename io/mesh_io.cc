@@ -120,6 +120,9 @@ class PlyReader {
     return 0;
   }
 
+  // Bytes of the data section not read yet.
+  std::size_t remaining() const { return data_.size() - pos_; }
+
  private:
   static bool hostIsLittle() {
     const std::uint16_t one = 1;
@@ -263,7 +266,18 @@ PlyParse parsePly(const std::string& path, bool want_faces) {
       saw_vertex = true;
       if (ix < 0 || iy < 0 || iz < 0)
         throw InputError(path + ": PLY header: element vertex lacks property x, y or z");
-      out.mesh.vertices.reserve(static_cast<std::size_t>(e.count));
+    }
+    if (e.properties.empty()) continue;  // items without properties hold no bytes
+    if (is_vertex) {
+      // Room for no more vertices than the bytes left can hold (the count is only the header's
+      // word; a file that ends sooner is refused as truncated where it ends): binary, the
+      // scalars and list lengths of an item; ascii, a character and a separator per property.
+      std::size_t item_bytes = 0;
+      for (const auto& p : e.properties)
+        item_bytes +=
+            format == PlyFormat::Ascii ? 2 : plyTypeSize(p.is_list ? p.count_type : p.type);
+      const std::size_t fit = (reader.remaining() + 1) / item_bytes;
+      out.mesh.vertices.reserve(std::min(static_cast<std::size_t>(e.count), fit));
     }
     std::vector<std::int64_t> poly;
     for (std::int64_t item = 0; item < e.count; ++item) {
@@ -285,9 +299,17 @@ PlyParse parsePly(const std::string& path, bool want_faces) {
           throw InputError(path + ": PLY data: element " + e.name + " " + std::to_string(item) +
                            " has a bad list length");
         const int count = static_cast<int>(count_d);
+        const bool indices = is_face && static_cast<int>(k) == iface && want_faces;
         poly.clear();
-        for (int j = 0; j < count; ++j) poly.push_back(static_cast<std::int64_t>(reader.read(p.type)));
-        if (is_face && static_cast<int>(k) == iface && want_faces) {
+        for (int j = 0; j < count; ++j) {
+          const double index = reader.read(p.type);
+          if (!indices) continue;
+          if (!(index == std::floor(index) && std::abs(index) < 9e18))
+            throw InputError(path + ": PLY data: face " + std::to_string(item) +
+                             " has vertex index " + formatValue(index) + ": not a whole number");
+          poly.push_back(static_cast<std::int64_t>(index));
+        }
+        if (indices) {
           for (int j = 1; j + 1 < count; ++j) {
             out.raw_indices.insert(out.raw_indices.end(), {poly[0], poly[static_cast<std::size_t>(j)],
                                                             poly[static_cast<std::size_t>(j) + 1]});

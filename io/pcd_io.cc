@@ -423,6 +423,11 @@ class PcdReader {
     if (compressed > available - 8)
       fail("DATA binary_compressed: file ends after " + std::to_string(available - 8) + " of " +
            std::to_string(compressed) + " compressed bytes");
+    // LZF's longest back-reference, 3 bytes, gives 264 bytes: at most 88 times the input.
+    if (uncompressed > 88ull * compressed)
+      fail("DATA binary_compressed: uncompressed size " + std::to_string(uncompressed) +
+           " bytes is more than LZF can make of " + std::to_string(compressed) +
+           " compressed bytes (at most 88 times as many)");
     std::string raw;
     const std::string error =
         lzfDecompress(reinterpret_cast<const unsigned char*>(text_.data() + h_.data_start + 8),

@@ -106,7 +106,7 @@ mission::MissionPlan parsePlanJson(const std::string& text, const std::string& o
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, out_of_range (1e999)
     throw InputError(origin + ": not valid JSON: " + e.what());
   }
   const Reader r(origin);

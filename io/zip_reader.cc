@@ -78,6 +78,11 @@ std::string zipMember(const std::string& zip, const std::string& name, const std
       throw InputError(where + ": damaged ZIP archive (no local header at offset " + std::to_string(at) + ")");
     const std::size_t data = at + 30 + readLe16(zip, at + 26) + readLe16(zip, at + 28);
     if (data + m.compressed > zip.size()) throw InputError(where + " is truncated");
+    // Deflate expands at most 1032 times (RFC 1951: a 258-byte match in about 2 bits).
+    if (m.method == 8 && m.size > 1032ull * m.compressed)
+      throw InputError(where + " declares " + std::to_string(m.size) + " bytes uncompressed from " +
+                       std::to_string(m.compressed) +
+                       " compressed: more than deflate can expand (at most 1032 times)");
     std::string out(m.size, '\0');
     if (m.method == 0) {
       if (m.compressed != m.size) throw InputError(where + ": damaged ZIP archive (stored sizes differ)");

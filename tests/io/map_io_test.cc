@@ -1,4 +1,5 @@
 #include "io/map_io.h"
+#include "io/atomic_file.h"
 
 #include <unistd.h>
 
@@ -76,6 +77,25 @@ TEST_F(MapIoTest, KeepsPreviousCheckpoint) {
   EXPECT_TRUE(loadMap(previousMapStem(stem)) == state());  // the previous checkpoint is a map
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(MapIoTest, AnEmptyMapRoundTrips) {
+  // A new map before its first frame: OctoMap writes no node data for an empty tree.
+  const std::string stem = (dir_ / "empty").string();
+  const VoxelGrid empty(state().box(), state().options());
+  saveMap(empty, stem);
+  EXPECT_TRUE(loadMap(stem) == empty);
+}
+
+TEST_F(MapIoTest, ADeviceIsNotReadForever) {
+  // /dev/zero as a depth frame's image (or any file readFile reads) would be read until memory
+  // runs out.
+  try {
+    readFile("/dev/zero");
+    ADD_FAILURE() << "/dev/zero was read";
+  } catch (const InputError& err) {
+    EXPECT_STREQ(err.what(), "/dev/zero: is a device or a socket, not a file");
+  }
 }
 
 TEST_F(MapIoTest, TheVmapAloneIsTheMap) {

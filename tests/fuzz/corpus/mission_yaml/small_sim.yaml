@@ -1,0 +1,4 @@
+# Small settings for fast end-to-end tests. The default balance of gain and cost (gain.balance:
+# per_decision) does not depend on the number of rays, so 16 x 16 rays need no rescaling.
+gain:
+  balance: per_decision
