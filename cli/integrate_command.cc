@@ -96,7 +96,8 @@ Command addIntegrateCommand(CLI::App& app) {
     Clock::time_point last_checkpoint = Clock::now();
     auto checkpoint = [&](std::size_t done) {
       try {
-        io::saveMap(map, flags->map);
+        const std::string warning = io::saveMap(map, flags->map);
+        if (!warning.empty()) std::cerr << "vantage: warning: " << warning << "\n";
       } catch (const InputError& e) {
         throw InputError(std::string(e.what()) + " (the map on disk is the last checkpoint: it holds " +
                          std::to_string(saved) + " of the " + std::to_string(n) + " frames of this call" +

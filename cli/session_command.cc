@@ -104,15 +104,18 @@ Command addSessionCommand(CLI::App& app) {
             else
               updater.integrate(map, f.depth);
             ++frames;
+            std::string warning;
             try {
-              io::saveMap(map, flags->map);
+              warning = io::saveMap(map, flags->map);
             } catch (const InputError& e) {
               throw InputError(std::string(e.what()) + " (the frame is in the map in memory; the map on disk holds " +
                                std::to_string(saved) + " of the session's " + std::to_string(frames) +
                                " frames until a checkpoint succeeds)");
             }
             saved = frames;
-            reply({{"type", "ack"}, {"frames", frames}});
+            nlohmann::json ack = {{"type", "ack"}, {"frames", frames}};
+            if (!warning.empty()) ack["warning"] = warning;
+            reply(ack);
             break;
           }
           case SessionRequest::Type::Next: {

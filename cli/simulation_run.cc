@@ -85,7 +85,8 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
 
   io::writeMissionReport(out.result, mission::statusName(out.result.status), explorer.map(),
                          out.min_clearance_to_mesh_m, dir);
-  io::saveMap(explorer.map(), dir + "/map");
+  if (const std::string warning = io::saveMap(explorer.map(), dir + "/map"); !warning.empty())
+    throw InputError(warning);  // the output set must be whole
   {
     const auto tree = toOcTree(explorer.map());
     const std::string bt = dir + "/map.bt", tmp = bt + ".tmp";

@@ -144,7 +144,7 @@ bool mapFileExists(const std::string& path) {
   return ::access((stem + ".vmap").c_str(), F_OK) == 0 || ::access((stem + ".ot").c_str(), F_OK) == 0;
 }
 
-void saveMap(const VoxelGrid& grid, const std::string& path) {
+std::string saveMap(const VoxelGrid& grid, const std::string& path) {
   const std::string stem = mapStem(path);
   const std::string ot_path = stem + ".ot", vmap_path = stem + ".vmap";
   std::ostringstream ot;
@@ -197,16 +197,18 @@ void saveMap(const VoxelGrid& grid, const std::string& path) {
   step(5);
   // The .ot for OctoMap's tools, after the commit (loading never reads it).
   const std::string ot_tmp = tmpName(ot_path);
-  writeFileDurable(ot_tmp, ot_bytes, ot_path);
-  step(6);
   try {
+    writeFileDurable(ot_tmp, ot_bytes, ot_path);
+    step(6);
     renameFile(ot_tmp, ot_path);
-  } catch (...) {
+  } catch (const InputError& e) {
     ::unlink(ot_tmp.c_str());
-    throw;
+    return std::string(e.what()) + " (the checkpoint " + vmap_path + " was written; " + ot_path +
+           ", octovis' copy, is the previous one)";
   }
   step(7);
   syncFolderOf(ot_path);
+  return "";
 }
 
 namespace {

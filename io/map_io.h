@@ -26,8 +26,10 @@ std::string previousMapStem(const std::string& path);
 // One checkpoint: the new .vmap to <stem>.vmap.tmp.<pid>, fsync; the current .vmap hard-linked
 // (or copied) as <stem>.prev.vmap; the temporary renamed over <stem>.vmap (the commit); the
 // folder fsynced; then <stem>.ot written the same way (temporary, fsync, rename). InputError when
-// a file cannot be written: the map on disk is then the previous checkpoint.
-void saveMap(const VoxelGrid& grid, const std::string& path);
+// the .vmap cannot be written: the map on disk is then the previous checkpoint. When only the .ot
+// (octovis' copy) cannot be written, the checkpoint stands and the returned text says why the
+// .ot is stale; "" when everything was written.
+std::string saveMap(const VoxelGrid& grid, const std::string& path);
 
 // InputError naming the file when it is missing, truncated, corrupt, of an unknown format
 // version, or (version 1: two files) when the .vmap does not belong to the .ot beside it. When

@@ -154,14 +154,11 @@ TEST_F(FullDiskTest, AFullFileSystemLeavesTheLastCheckpoint) {
   }
   EXPECT_TRUE(loadMap(stem) == generation(0));
   EXPECT_EQ(temporariesIn(dir_), 0);
-  // Room for the .vmap but not the .ot: the checkpoint is committed, the error names the .ot.
+  // Room for the .vmap but not the .ot: the checkpoint is committed, the warning names the .ot.
   leaveFree(vmap + ot / 2);
-  try {
-    saveMap(generation(1), stem);
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), stem + ".ot: cannot write: No space left on device");
-  }
+  EXPECT_EQ(saveMap(generation(1), stem), stem + ".ot: cannot write: No space left on device (the checkpoint " +
+                                              stem + ".vmap was written; " + stem +
+                                              ".ot, octovis' copy, is the previous one)");
   EXPECT_TRUE(loadMap(stem) == generation(1));
   EXPECT_TRUE(loadMap(previousMapStem(stem)) == generation(0));
   EXPECT_EQ(temporariesIn(dir_), 0);
