@@ -74,6 +74,27 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
   syncFolderOf(path);
 }
 
+void writeFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> temporaries;
+  try {
+    for (const auto& [path, content] : files) {
+      temporaries.push_back(path + ".tmp." + std::to_string(::getpid()));
+      writeFileDurable(temporaries.back(), content, path);
+    }
+  } catch (...) {
+    for (const std::string& t : temporaries) ::unlink(t.c_str());
+    throw;
+  }
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    if (::rename(temporaries[k].c_str(), files[k].first.c_str()) != 0) {
+      const std::string why = std::strerror(errno);
+      for (std::size_t j = k; j < files.size(); ++j) ::unlink(temporaries[j].c_str());
+      throw InputError(files[k].first + ": cannot write: " + why);
+    }
+  }
+  if (!files.empty()) syncFolderOf(files.front().first);
+}
+
 std::string readFile(const std::string& path) {
   if (path == "-") {
     std::ostringstream out;

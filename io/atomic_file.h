@@ -2,6 +2,8 @@
 // Writing outputs without ever leaving a half-written file under the final name.
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vantage::io {
 
@@ -9,6 +11,10 @@ namespace vantage::io {
 // folder. The file under `path` is the old one or the new one whatever the moment of a kill or a
 // write error; InputError on failure (the temporary removed).
 void writeFileAtomic(const std::string& path, const std::string& content);
+// Several files as one set (the parts of a Litchi mission): every file is written to its
+// temporary and fsynced before the first rename, so a write error (a full disk) leaves the old
+// files and no temporary; then the renames, back to back, and one fsync of the folder.
+void writeFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files);
 // Writes `content` to `path` (created or truncated) and fsyncs it; InputError on failure, the
 // file removed. The first step of an atomic write (then renameFile, syncFolderOf). Messages name
 // `shown_name` when given (the final name of a temporary file).

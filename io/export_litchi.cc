@@ -76,7 +76,9 @@ std::vector<std::string> writeLitchi(const mission::MissionPlan& plan, const std
     for (std::size_t k = 0; k < parts.size(); ++k)
       paths.push_back(stem + "_" + std::to_string(k + 1) + ext);
   }
-  for (std::size_t k = 0; k < parts.size(); ++k) writeFileAtomic(paths[k], parts[k]);
+  std::vector<std::pair<std::string, std::string>> files;
+  for (std::size_t k = 0; k < parts.size(); ++k) files.emplace_back(paths[k], parts[k]);
+  writeFilesAtomic(files);  // the parts as one set
   return paths;
 }
 

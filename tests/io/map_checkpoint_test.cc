@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/synthetic.h"
+#include "io/atomic_file.h"
 #include "io/map_io.h"
 #include "temp_dir_test.h"
 
@@ -165,6 +166,28 @@ TEST_F(FullDiskTest, AFullFileSystemLeavesTheLastCheckpoint) {
   fs::remove(dir_ / "filler");
   saveMap(generation(2), stem);
   EXPECT_TRUE(loadMap(stem) == generation(2));
+}
+
+TEST_F(FullDiskTest, AFullFileSystemLeavesAFileSetAsItWas) {
+  // The parts of a Litchi mission: all new or all old.
+  if (!mounted_) GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
+  const std::string a = (dir_ / "m_1.csv").string(), b = (dir_ / "m_2.csv").string();
+  writeFilesAtomic({{a, "old 1"}, {b, "old 2"}});
+  const std::string big(256 * 1024, 'n');
+  leaveFree(static_cast<std::int64_t>(big.size()) * 3 / 2);  // room for the first part only
+  try {
+    writeFilesAtomic({{a, big}, {b, big}});
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), b + ": cannot write: No space left on device");
+  }
+  EXPECT_EQ(readFile(a), "old 1");
+  EXPECT_EQ(readFile(b), "old 2");
+  EXPECT_EQ(temporariesIn(dir_), 0);
+  fs::remove(dir_ / "filler");
+  writeFilesAtomic({{a, big}, {b, "new 2"}});
+  EXPECT_EQ(readFile(a), big);
+  EXPECT_EQ(readFile(b), "new 2");
 }
 
 using MapLockTest = test_support::TempDirTest;
