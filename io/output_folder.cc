@@ -21,6 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+bool two_renames = false;  // testing::forceTwoRenames
+
 bool pidAlive(const std::string& text) {
   if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos) return true;
   const pid_t pid = static_cast<pid_t>(std::stol(text));
@@ -123,8 +125,8 @@ void OutputFolder::commit() {
   }
   if (!exists) {
     renameFile(tmp_, dir_);
-  } else if (::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) != 0) {
-    if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
+  } else if (two_renames || ::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) != 0) {
+    if (!two_renames && errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
       throw InputError(dir_ + ": cannot replace the folder with the new outputs (" + tmp_ + "): " +
                        std::strerror(errno));
     // No exchange on this file system: two renames; a kill between them leaves <dir>.old.<pid>,
@@ -138,5 +140,9 @@ void OutputFolder::commit() {
   syncFolderOf(dir_);
   fs::remove_all(tmp_, ec);  // the old set, after an exchange
 }
+
+namespace testing {
+void forceTwoRenames(bool on) { two_renames = on; }
+}  // namespace testing
 
 }  // namespace vantage::io

@@ -34,4 +34,9 @@ class OutputFolder {
   bool committed_ = false;
 };
 
+namespace testing {
+// Makes commit() take the two-rename path of file systems without RENAME_EXCHANGE.
+void forceTwoRenames(bool on);
+}  // namespace testing
+
 }  // namespace vantage::io

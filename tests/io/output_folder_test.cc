@@ -110,5 +110,27 @@ TEST_F(OutputFolderTest, AFileInTheWayIsNamed) {
   }
 }
 
+TEST_F(OutputFolderTest, WithoutAnExchangeTwoRenamesDoAndACutBetweenThemIsRepaired) {
+  // File systems without RENAME_EXCHANGE: DIR -> DIR.old.<pid>, then DIR.tmp.<pid> -> DIR.
+  testing::forceTwoRenames(true);
+  writeSet({{"plan.json", "old"}});
+  writeSet({{"plan.json", "new"}});
+  EXPECT_EQ(contents(dir_ / "out").at("plan.json"), "new");
+  EXPECT_EQ(siblings(), 0);
+  testing::forceTwoRenames(false);
+  // A writer killed between the two renames left no DIR but DIR.old.<its pid> (the previous
+  // set) and DIR.tmp.<its pid>: the next writer puts the previous set back first.
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  fs::rename(dir_ / "out", dir_ / ("out.old." + std::to_string(dead)));
+  fs::create_directories(dir_ / ("out.tmp." + std::to_string(dead)));
+  {
+    OutputFolder out((dir_ / "out").string());
+    EXPECT_EQ(contents(dir_ / "out").at("plan.json"), "new");  // restored before any writing
+  }
+  EXPECT_EQ(siblings(), 0);
+}
+
 }  // namespace
 }  // namespace vantage::io
