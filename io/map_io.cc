@@ -325,9 +325,13 @@ VoxelGrid loadMapFile(const std::string& stem) {
   auto tree = std::make_unique<octomap::OcTree>(res);
   if (nodes != 0) tree->readData(ot_in);  // an empty tree (a map before its first frame) has no data
   if (!ot_in) throw InputError("map file " + octree_file + " is truncated or corrupt (octree data)");
-  occupancyFromOcTree(*tree, grid);
-  grid.restore(grid.logOddsArray(), grid.stateArray(), std::move(slot_voxel), std::move(cov),
-               std::move(num_views), std::move(views), std::move(points));
+  try {
+    occupancyFromOcTree(*tree, grid);
+    grid.restore(grid.logOddsArray(), grid.stateArray(), std::move(slot_voxel), std::move(cov),
+                 std::move(num_views), std::move(views), std::move(points));
+  } catch (const InputError& e) {
+    throw InputError("map file " + vmap_path + ": " + e.what());
+  }
   return grid;
 }
 

@@ -98,6 +98,14 @@ TEST_F(MapIoTest, ADeviceIsNotReadForever) {
   }
 }
 
+TEST_F(MapIoTest, ErrorsInsideTheDataNameTheFile) {
+  // A map the fuzzer made: the checksum holds, a stored view is NaN.
+  const std::string stem = std::string(VANTAGE_TEST_DATA_DIR) + "/fuzz_regressions/map/non_finite_stored_view";
+  const std::string e = loadError(stem);
+  EXPECT_EQ(e.rfind("map file " + stem + ".vmap: map surface voxel ", 0), 0u) << e;
+  EXPECT_NE(e.find("non-finite stored view"), std::string::npos) << e;
+}
+
 TEST_F(MapIoTest, TheVmapAloneIsTheMap) {
   // Loading never reads the .ot: a missing or stale one changes nothing.
   const std::string stem = (dir_ / "map").string();
