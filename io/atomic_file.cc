@@ -1,6 +1,7 @@
 #include "io/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -93,6 +94,13 @@ void writeFilesAtomic(const std::vector<std::pair<std::string, std::string>>& fi
     }
   }
   if (!files.empty()) syncFolderOf(files.front().first);
+}
+
+bool temporaryWriterAlive(const std::string& pid_text) {
+  if (pid_text.empty() || pid_text.size() > 9 || pid_text.find_first_not_of("0123456789") != std::string::npos)
+    return true;
+  const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+  return pid != ::getpid() && (::kill(pid, 0) == 0 || errno == EPERM);
 }
 
 std::string readFile(const std::string& path) {

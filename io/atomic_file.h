@@ -28,6 +28,10 @@ void syncFolderOf(const std::string& path);
 // The folder part of `path` ("." when it has none).
 std::string folderOf(const std::string& path);
 
+// For the `.tmp.<pid>` suffix of a temporary: true when `pid_text` is not a pid (not ours to
+// touch) or names a live process other than this one; false when its writer is dead (or is this
+// process, which writes no temporary outside a write call), so the temporary is stale.
+bool temporaryWriterAlive(const std::string& pid_text);
 // Reads a whole file (InputError naming it when missing or unreadable). "-" reads stdin.
 std::string readFile(const std::string& path);
 // Creates `dir` and its parents (InputError on failure).

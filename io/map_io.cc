@@ -2,7 +2,6 @@
 
 #include <dirent.h>
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -361,11 +360,7 @@ int removeStaleMapTemporaries(const std::string& path) {
     if (name.rfind(base + ".", 0) != 0) continue;
     const std::size_t tmp = name.rfind(".tmp.");
     if (tmp == std::string::npos || tmp + 5 >= name.size()) continue;
-    const std::string pid_text = name.substr(tmp + 5);
-    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
-    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
-    const bool alive = pid == ::getpid() ? false : (::kill(pid, 0) == 0 || errno == EPERM);
-    if (alive) continue;
+    if (temporaryWriterAlive(name.substr(tmp + 5))) continue;
     if (::unlink((folder + "/" + name).c_str()) == 0) ++removed;
   }
   ::closedir(d);

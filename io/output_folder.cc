@@ -1,7 +1,6 @@
 #include "io/output_folder.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <stdio.h>  // renameat2 (glibc >= 2.28)
 #include <unistd.h>
 
@@ -23,12 +22,6 @@ namespace fs = std::filesystem;
 
 bool two_renames = false;  // testing::forceTwoRenames
 
-bool pidAlive(const std::string& text) {
-  if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos) return true;
-  const pid_t pid = static_cast<pid_t>(std::stol(text));
-  return pid != ::getpid() && (::kill(pid, 0) == 0 || errno == EPERM);
-}
-
 // Removes `<name>.tmp.<pid>` and restores `<name>.old.<pid>` (an exchange by two renames cut
 // between them) left by writers no longer alive.
 void cleanStale(const fs::path& dir) {
@@ -38,7 +31,7 @@ void cleanStale(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string n = e.path().filename().string();
     for (const std::string tag : {".tmp.", ".old."}) {
-      if (n.rfind(name + tag, 0) != 0 || pidAlive(n.substr(name.size() + tag.size()))) continue;
+      if (n.rfind(name + tag, 0) != 0 || temporaryWriterAlive(n.substr(name.size() + tag.size()))) continue;
       if (tag == ".old." && !fs::exists(dir, ec))
         fs::rename(e.path(), dir, ec);
       else
