@@ -16,8 +16,9 @@ double physicalMemoryBytes() {
   return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
 }
 
-VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options)
-    : box_(box), options_(options), voxel_size_m_(options.voxel_size_m), origin_(box.min_m) {
+VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options, GridAlignment alignment)
+    : box_(box), options_(options), voxel_size_m_(options.voxel_size_m), origin_(box.min_m),
+      alignment_(alignment) {
   if (!box.min_m.allFinite() || !box.max_m.allFinite())
     throw InputError("map box must be finite, got " + formatValue(box.min_m) + " .. " +
                      formatValue(box.max_m));
@@ -30,8 +31,15 @@ VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options)
                        ": it must be at least one voxel (" + formatValue(voxel_size_m_) + " m)");
     }
   }
+  if (alignment == GridAlignment::OctoMapLattice)
+    for (int a = 0; a < 3; ++a) {
+      // A corner within rounding of a lattice plane (0.1 m voxels, -14.3 m) stays as given.
+      const double q = box.min_m[a] / voxel_size_m_;
+      if (std::abs(q - std::round(q)) >= 1e-6) origin_[a] = std::floor(q) * voxel_size_m_;
+    }
+  const Eigen::Vector3d covered = box.max_m - origin_;  // what the voxels must cover
   const double max_cells = 2.0e9;
-  const Eigen::Vector3d cells = (extent / voxel_size_m_).array().ceil();
+  const Eigen::Vector3d cells = (covered / voxel_size_m_).array().ceil();
   if (cells.prod() > max_cells)
     throw InputError("map box " + formatValue(extent) + " m at " + formatValue(voxel_size_m_) +
                      " m voxels has " + formatValue(cells.prod()) + " voxels: at most 2e9");
@@ -45,7 +53,7 @@ VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options)
                      formatValue(have / 1e9) + " GB of memory; give a larger map.voxel_size_m or a smaller box");
   // A box edge that is a whole number of voxels (within rounding) gets exactly that many.
   auto count = [&](int a) {
-    const double q = extent[a] / voxel_size_m_;
+    const double q = covered[a] / voxel_size_m_;
     const double r = std::round(q);
     return static_cast<int>(std::abs(q - r) < 1e-6 ? r : std::ceil(q));
   };

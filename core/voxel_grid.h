@@ -91,11 +91,19 @@ constexpr double kPlannerBytesPerVoxel = 100.0;
 // This machine's physical memory (sysconf), 0 when unknown.
 double physicalMemoryBytes();
 
+// Where the grid's voxels lie. OctoMapLattice: the grid's minimum corner is the box minimum
+// rounded down to a multiple of the voxel size on each axis, so that every voxel is exactly one
+// OctoMap leaf at the same resolution (OctoMap's leaves are centred at (n + 1/2) s): the saved .ot
+// shows the map where the planner has it. BoxCorner: the corner is the box minimum itself (maps
+// of format 1 and 2 were built so and load so; their .ot is shifted by up to s/2 per axis).
+enum class GridAlignment { OctoMapLattice, BoxCorner };
+
 class VoxelGrid {
  public:
   // Throws InputError when the box is not finite, inverted, or smaller than one voxel on an axis,
   // or when its voxels at kPlannerBytesPerVoxel would need more than physicalMemoryBytes().
-  VoxelGrid(const Box& box, const MapOptions& options);
+  VoxelGrid(const Box& box, const MapOptions& options,
+            GridAlignment alignment = GridAlignment::OctoMapLattice);
 
   const Box& box() const { return box_; }
   const MapOptions& options() const { return options_; }
@@ -105,8 +113,10 @@ class VoxelGrid {
   int ny() const { return ny_; }
   int nz() const { return nz_; }
   std::int64_t size() const { return static_cast<std::int64_t>(nx_) * ny_ * nz_; }
-  // World position of the grid's minimum corner (= box min).
+  // World position of the grid's minimum corner: the box minimum, rounded down to the OctoMap
+  // lattice unless built with GridAlignment::BoxCorner. The grid covers the box.
   const Eigen::Vector3d& origin() const { return origin_; }
+  GridAlignment alignment() const { return alignment_; }
 
   std::int64_t index(int ix, int iy, int iz) const {
     return ix + static_cast<std::int64_t>(nx_) * (iy + static_cast<std::int64_t>(ny_) * iz);
@@ -193,6 +203,7 @@ class VoxelGrid {
   MapOptions options_;
   double voxel_size_m_;
   Eigen::Vector3d origin_;
+  GridAlignment alignment_ = GridAlignment::OctoMapLattice;
   int nx_, ny_, nz_;
   int max_views_;
   int ground_layer_;

@@ -155,7 +155,7 @@ std::string saveMap(const VoxelGrid& grid, const std::string& path) {
 
   Writer w;
   w.putArray(kMagic, sizeof(kMagic));
-  w.put(kMapFormatVersion);
+  w.put(grid.alignment() == GridAlignment::BoxCorner ? std::uint32_t{2} : kMapFormatVersion);
   const Box& box = grid.box();
   w.putArray(box.min_m.data(), 3);
   w.putArray(box.max_m.data(), 3);
@@ -221,9 +221,9 @@ VoxelGrid loadMapFile(const std::string& stem) {
   if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
     throw InputError("map file " + vmap_path + " is not a Vantage map file (bad magic number)");
   const auto version = r.get<std::uint32_t>("the format version");
-  if (version != kMapFormatVersion && version != 1)
+  if (version < 1 || version > kMapFormatVersion)
     throw InputError("map file " + vmap_path + " has format version " + std::to_string(version) +
-                     "; this build reads versions 1 and " + std::to_string(kMapFormatVersion));
+                     "; this build reads versions 1 to " + std::to_string(kMapFormatVersion));
   Box box;
   r.getArray(box.min_m.data(), 3, "the box");
   r.getArray(box.max_m.data(), 3, "the box");
@@ -293,7 +293,7 @@ VoxelGrid loadMapFile(const std::string& stem) {
                        " (hash mismatch: corrupt, or written by another save)");
   }
 
-  VoxelGrid grid(box, o);
+  VoxelGrid grid(box, o, version >= 3 ? GridAlignment::OctoMapLattice : GridAlignment::BoxCorner);
   if (grid.nx() != nx || grid.ny() != ny || grid.nz() != nz)
     throw InputError("map file " + vmap_path + " declares " + std::to_string(nx) + " x " + std::to_string(ny) +
                      " x " + std::to_string(nz) + " voxels, its box gives " + std::to_string(grid.nx()) +

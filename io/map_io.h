@@ -61,7 +61,10 @@ class MapLock {
   int fd_ = -1;
 };
 
-constexpr std::uint32_t kMapFormatVersion = 2;
+// Version 3: the layout of version 2, over a grid on the OctoMap lattice (core/voxel_grid.h
+// GridAlignment). Versions 1 and 2 load with the grid at the box corner, and are saved again as
+// version 2, so that a map keeps its voxels where they were.
+constexpr std::uint32_t kMapFormatVersion = 3;
 
 namespace testing {
 // Called after each step k of saveMap (1 new .vmap written to its temporary, 2 the current one

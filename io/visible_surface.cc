@@ -140,8 +140,9 @@ VoxelGrid fullyObservedMap(VoxelGrid grid, const std::vector<std::int64_t>& surf
 
 }  // namespace
 
-VoxelGrid groundTruthMap(const TriangleMesh& mesh, const Box& box, const MapOptions& map_options) {
-  VoxelGrid grid(box, map_options);
+VoxelGrid groundTruthMap(const TriangleMesh& mesh, const Box& box, const MapOptions& map_options,
+                         GridAlignment alignment) {
+  VoxelGrid grid(box, map_options, alignment);
   const std::vector<std::int64_t> surface = groundTruthSurfaceVoxels(mesh, grid);
   return fullyObservedMap(std::move(grid), surface);
 }
@@ -166,7 +167,7 @@ VisibleSurface visibleSurfaceVoxels(const TriangleMesh& mesh, const VoxelGrid& g
   out.truth = groundTruthSurfaceVoxels(mesh, grid);
   out.truth_voxels = static_cast<std::int64_t>(out.truth.size());
 
-  const VoxelGrid truth_map = fullyObservedMap(VoxelGrid(grid.box(), grid.options()), out.truth);
+  const VoxelGrid truth_map = fullyObservedMap(VoxelGrid(grid.box(), grid.options(), grid.alignment()), out.truth);
   const geometry::Hull hull = geometry::buildHull(truth_map, config.hull);
   out.hull_area_m2 = hull.areaM2();
   const std::vector<Pose> poses = envelopePoses(hull, truth_map, config, options);

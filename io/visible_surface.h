@@ -18,7 +18,8 @@ namespace vantage::io {
 // The scene's ground-truth occupancy as a fully observed map over `box`: the voxels the mesh
 // passes through (groundTruthSurfaceVoxels) and the ground layer occupied, every other voxel free.
 // InputError for a box the grid cannot hold (VoxelGrid).
-VoxelGrid groundTruthMap(const TriangleMesh& mesh, const Box& box, const MapOptions& map_options);
+VoxelGrid groundTruthMap(const TriangleMesh& mesh, const Box& box, const MapOptions& map_options,
+                         GridAlignment alignment = GridAlignment::OctoMapLattice);
 
 struct VisibleSurfaceOptions {
   double spacing_m = 1.0;  // mean spacing of the viewpoint samples on the usable hull shell

@@ -380,7 +380,10 @@ TEST(ReferenceGain, RejectsUnalignedBox) {
   Box b;
   b.min_m = Eigen::Vector3d(0.1, 0, 0);
   b.max_m = Eigen::Vector3d(2.1, 2, 2);
-  VoxelGrid g(b, MapOptions{});
+  // A grid over this box lies on the OctoMap lattice (its corner at x = 0): the reference works.
+  EXPECT_NO_THROW(makeReferenceSideData(VoxelGrid(b, MapOptions{})));
+  // A grid at the box corner itself (a map of format 1 or 2) does not.
+  VoxelGrid g(b, MapOptions{}, GridAlignment::BoxCorner);
   EXPECT_THROW(makeReferenceSideData(g), InputError);
   // The dense engine works on any box.
   GainScratch scratch;

@@ -139,7 +139,7 @@ TEST_F(MapIoTest, RejectsUnknownVersionAndCorruption) {
   bad[8] = 99;  // version field after the 8-byte magic
   bad[9] = bad[10] = bad[11] = 0;
   spit(stem + ".vmap", bad);
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads versions 1 and 2");
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads versions 1 to 3");
   bad = vmap;
   bad[bad.size() / 2] ^= 0x5a;
   spit(stem + ".vmap", bad);
@@ -162,6 +162,38 @@ TEST_F(MapIoTest, AFailedLoadNamesThePreviousCheckpoint) {
       << e;
 }
 
+// A box corner off the OctoMap lattice: the grid starts on the lattice below it, and each saved
+// leaf is centred on its voxel (no shift of up to s/2, as in format 2).
+TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
+  MapOptions o;  // 0.5 m voxels
+  const Box box{Eigen::Vector3d(-7.129, 3.135, -0.26), Eigen::Vector3d(2.3, 9.9, 4.0)};
+  VoxelGrid g(box, o);
+  EXPECT_NEAR(g.origin().x(), -7.5, 1e-12);  // floor(-14.258) * 0.5
+  EXPECT_NEAR(g.origin().y(), 3.0, 1e-12);
+  EXPECT_NEAR(g.origin().z(), -0.5, 1e-12);
+  EXPECT_EQ(g.dims(), Eigen::Vector3i(20, 14, 9));  // ceil(9.8 / 0.5), ceil(6.9 / 0.5), ceil(4.5 / 0.5)
+  for (std::int64_t i = 0; i < g.size(); i += 7) g.setLogOdds(i, 2.0f);  // occupied
+  for (std::int64_t i = 3; i < g.size(); i += 7) g.setLogOdds(i, -1.0f);  // free
+  const std::string stem = (dir_ / "offlattice").string();
+  saveMap(g, stem);
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 3);
+  std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(stem + ".ot"));
+  auto* tree = dynamic_cast<octomap::OcTree*>(t.get());
+  ASSERT_NE(tree, nullptr);
+  std::size_t leaves = 0;
+  for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it, ++leaves) {
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    const Eigen::Vector3i k = ((c - g.origin()) / g.voxelSize()).array().floor().cast<int>();
+    ASSERT_TRUE(g.inside(k)) << c.transpose();
+    EXPECT_LT((g.center(g.index(k.x(), k.y(), k.z())) - c).cwiseAbs().maxCoeff(), 1e-9) << c.transpose();
+    EXPECT_EQ(tree->isNodeOccupied(*it), g.state(g.index(k.x(), k.y(), k.z())) == VoxelState::Occupied);
+  }
+  std::size_t known = 0;
+  for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
+  EXPECT_EQ(leaves, known);
+  EXPECT_TRUE(loadMap(stem) == g);
+}
+
 TEST_F(MapIoTest, ReadsAVersion1Map) {
   // Two files, the .vmap holding the size and hash of the .ot (tests/data/map_v1/README.md).
   const std::string v1 = std::string(VANTAGE_TEST_DATA_DIR) + "/map_v1";
@@ -172,7 +204,9 @@ TEST_F(MapIoTest, ReadsAVersion1Map) {
   std::int64_t known = 0;
   for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
   EXPECT_GT(known, 0);
+  EXPECT_EQ(g.alignment(), GridAlignment::BoxCorner);  // where its voxels were
   saveMap(g, stem);  // rewritten as version 2, the same state
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 2);  // the u32 after the 8-byte magic
   EXPECT_TRUE(loadMap(stem) == g);
   // A version 1 .vmap checks the .ot beside it.
   fs::copy(v1 + "/map.vmap", dir_ / "old.vmap");

@@ -17,6 +17,8 @@ namespace {
 // [-0.25, 0.25) and every face of every solid lies in the middle of a voxel layer or column
 // (x = -5 is 8.5 voxels from the box's -9.25, z = 6 is 12.5 layers up): the surface voxels
 // are unambiguous and a rendered end point on a face keys to the voxel the face passes through.
+// The grids are built at the box corner itself, not on the OctoMap lattice, to keep that layout.
+constexpr GridAlignment kCorner = GridAlignment::BoxCorner;
 Box testBox() { return {Eigen::Vector3d(-9.25, -8.25, -0.25), Eigen::Vector3d(9.25, 8.25, 9.75)}; }
 
 // A closed axis-aligned cuboid (12 triangles, bottom face included) appended to `mesh`.
@@ -81,7 +83,7 @@ TEST(VisibleSurface, BadOptionsNameTheField) {
 }
 
 TEST(VisibleSurface, GroundTruthMapOccupiesTheSurfaceAndTheGroundLayer) {
-  const VoxelGrid g = groundTruthMap(building(), testBox(), MapOptions{});
+  const VoxelGrid g = groundTruthMap(building(), testBox(), MapOptions{}, kCorner);
   std::int64_t occupied = 0;
   for (std::int64_t i = 0; i < g.size(); ++i) occupied += g.state(i) == VoxelState::Occupied ? 1 : 0;
   // Ground layer 37 x 33, plus the 1149 surface voxels above it (see the next test).
@@ -90,7 +92,7 @@ TEST(VisibleSurface, GroundTruthMapOccupiesTheSurfaceAndTheGroundLayer) {
 
 TEST(VisibleSurface, ClosedBuildingShowsExactlyItsWallsAndRoof) {
   const Box box = testBox();
-  const VoxelGrid grid(box, MapOptions{});
+  const VoxelGrid grid(box, MapOptions{}, kCorner);
   const VisibleSurface v = visibleSurfaceVoxels(building(), grid, configFor(box), coarse());
   // Keys: x -5..5 -> 8..28 (21), y -4..4 -> 8..24 (17), the roof z = 6 in layer 12. The bottom
   // face and the walls' lowest 0.25 m are in the ground layer, which the truth leaves out. Walls:
@@ -113,7 +115,7 @@ TEST(VisibleSurface, FacesOnVoxelBoundariesLoseOnlyVoxelsTheyTouchAlongALine) {
   // exact hit on the edge. Voxels a face touches with its area (the roof, the -x and -y walls)
   // are seen: end points on the face round to either side, and a voxel gets hundreds.
   const Box box{Eigen::Vector3d(-9, -8, 0), Eigen::Vector3d(9, 8, 10)};
-  const VoxelGrid grid(box, MapOptions{});
+  const VoxelGrid grid(box, MapOptions{}, kCorner);
   const VisibleSurface v = visibleSurfaceVoxels(building(), grid, configFor(box), coarse());
   EXPECT_EQ(v.truth_voxels, 1149);
   std::int64_t lost = 0;
@@ -130,7 +132,7 @@ TEST(VisibleSurface, FacesOnVoxelBoundariesLoseOnlyVoxelsTheyTouchAlongALine) {
 
 TEST(VisibleSurface, CubeInsideAClosedBuildingIsNeverSeen) {
   const Box box = testBox();
-  const VoxelGrid grid(box, MapOptions{});
+  const VoxelGrid grid(box, MapOptions{}, kCorner);
   TriangleMesh mesh = building();
   addCuboid(mesh, {-2, -2, 1}, {2, 2, 4});
   const VisibleSurface v = visibleSurfaceVoxels(mesh, grid, configFor(box), coarse());
@@ -149,7 +151,7 @@ TEST(VisibleSurface, GroundHidesWhatIsBuriedInIt) {
   // z = -2 to -1, keys x and y 12..24 (13 each), layers 0..2: 13 * 13 * 3 - 11 * 11 = 386 truth
   // voxels, all of them under the ground plane.
   const Box box{Eigen::Vector3d(-9.25, -8.25, -2.25), Eigen::Vector3d(9.25, 8.25, 9.75)};
-  const VoxelGrid grid(box, MapOptions{});
+  const VoxelGrid grid(box, MapOptions{}, kCorner);
   TriangleMesh mesh;
   addCuboid(mesh, {-3, -3, -2}, {3, 3, -1});
   const VisibleSurface v = visibleSurfaceVoxels(mesh, grid, configFor(box), coarse());
@@ -184,7 +186,7 @@ std::int64_t countSeen(const std::vector<std::int64_t>& voxels, const std::vecto
 
 TEST(VisibleSurface, OverhangUndersideIsInTheTruthButUnseenByTheMountedCamera) {
   const Box box = testBox();
-  const VoxelGrid grid(box, MapOptions{});
+  const VoxelGrid grid(box, MapOptions{}, kCorner);
   const VisibleSurface v = visibleSurfaceVoxels(overhang(), grid, configFor(box), coarse());
   const std::vector<std::int64_t> under = overhangUnderside(grid);
   ASSERT_EQ(under.size(), 264u);
@@ -199,7 +201,7 @@ TEST(VisibleSurface, OverhangUndersideIsInTheTruthButUnseenByTheMountedCamera) {
 
 TEST(VisibleSurface, LevelCameraSeesTheUndersideOnlyFromBelowIt) {
   const Box box = testBox();
-  const VoxelGrid grid(box, MapOptions{});
+  const VoxelGrid grid(box, MapOptions{}, kCorner);
   mission::Config config = configFor(box);
   config.camera.mount_pitch_deg = 0;  // rays up to 43 deg above the horizontal
   const std::vector<std::int64_t> under = overhangUnderside(grid);
@@ -217,7 +219,7 @@ TEST(VisibleSurface, LevelCameraSeesTheUndersideOnlyFromBelowIt) {
 
 TEST(VisibleSurface, RepeatsExactlyWhateverTheThreadCount) {
   const Box box = testBox();
-  const VoxelGrid grid(box, MapOptions{});
+  const VoxelGrid grid(box, MapOptions{}, kCorner);
   TriangleMesh mesh = overhang();
   addCuboid(mesh, {6, 4, 0}, {8, 7, 2});  // a shed under the eaves: partly hidden
   VisibleSurfaceOptions one = coarse(), two = coarse();
