@@ -8,7 +8,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DVANTAGE_WERROR=ON
 endif
 
-.PHONY: deps build test demo bench test-sanitize fuzz-build fuzz fuzz-smoke format clean
+.PHONY: deps configure build test demo bench test-sanitize fuzz-build fuzz fuzz-smoke format clean
 
 # Installs only the packages that are missing (idempotent; needs root for apt-get).
 deps:
@@ -22,8 +22,11 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "make deps: all $(words $(PACKAGES)) packages present"; fi
 
-build: deps
+configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+# Everything: the vantage binary, the tests, the benchmarks, the examples.
+build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build
@@ -31,10 +34,13 @@ test: build
 
 # The main job: a whole simulated exploration of the bundled default scene.
 DEMO_FLAGS ?= --scene gz_house_1 --views 20 --out out/demo
-demo: build
+# Builds only the vantage binary (make test builds the rest).
+demo: configure
+	cmake --build $(BUILD) --target vantage -j $(JOBS)
 	./$(BUILD)/bin/vantage simulate $(DEMO_FLAGS)
 
-bench: build
+bench: configure
+	cmake --build $(BUILD) --target vantage -j $(JOBS)
 	./$(BUILD)/bin/vantage bench
 
 test-sanitize: deps

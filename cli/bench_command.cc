@@ -22,6 +22,7 @@
 #include "core/octomap_convert.h"
 #include "core/reference_gain.h"
 #include "core/synthetic.h"
+#include "io/report.h"
 #include "io/scene.h"
 #include "io/sim_camera.h"
 
@@ -165,13 +166,11 @@ Command addBenchCommand(CLI::App& app) {
                 d.push_back(v.decision_wall_s * 1e3);
                 frames.push_back(v.predicted_frames);
               }
-              std::sort(d.begin(), d.end());
-              std::sort(frames.begin(), frames.end());
-              if (!d.empty()) {
-                out["decision_ms_median"] = d[d.size() / 2];
-                out["decision_ms_p90"] = d[std::min(d.size() - 1, static_cast<std::size_t>(0.9 * (d.size() - 1) + 0.5))];
+              if (!d.empty()) {  // the one definition of summary.json and simulate's summary
+                out["decision_ms_median"] = io::percentile(d, 50.0);
+                out["decision_ms_p90"] = io::percentile(d, 90.0);
                 out["decisions"] = d.size();
-                out["decision_frames_median"] = frames[frames.size() / 2];  // predicted frames scored
+                out["decision_frames_median"] = io::percentile(frames, 50.0);  // predicted frames scored
               }
               std::error_code ec;
               std::filesystem::remove_all(dir, ec);

@@ -20,8 +20,9 @@ Command addConfigCommand(CLI::App& app) {
   auto* print = sub->add_flag("--print-defaults", args->print_defaults,
                               "Write the full default mission file to standard output");
   auto* check = sub->add_option("--check", args->check,
-                                "Validate a mission file ('-' reads standard input) as plan reads it, its "
-                                "home, flight area file and the operator checks included; exit 0 if "
+                                "Validate a mission file ('-' reads standard input) as plan without --prior "
+                                "reads it, every check plan makes on it included (home, flight area, "
+                                "start outside the box); exit 0 if "
                                 "valid, 2 with file:line and the rule broken, 3 for an unreadable area "
                                 "file");
   print->excludes(check);
@@ -32,11 +33,15 @@ Command addConfigCommand(CLI::App& app) {
   sub->footer("Example: vantage config --print-defaults > mission.yaml && vantage config --check mission.yaml");
   return {sub, [args] {
             if (args->print_defaults) {
-              std::cout << io::configToYaml(mission::Config{}, true);
+              // The box and the start commented out: unset, they come from a prior (plan --prior)
+              // or a flight area, and stand at these defaults otherwise.
+              std::cout << io::configToYaml(mission::Config{}, true,
+                                            {"mission.box_min_m", "mission.box_max_m", "mission.start_m"});
               return 0;
             }
-            // As plan reads it: the home, the flight area and the operator checks.
-            loadMission(args->check, std::nullopt, "for plan");
+            // As plan (without a prior) reads it: the home, the flight area, the operator
+            // checks and the survey's start outside the box.
+            loadMission(args->check, std::nullopt, "for plan", true);
             std::cout << (args->check == "-" ? std::string("<stdin>") : args->check) << ": ok\n";
             return 0;
           }};

@@ -30,9 +30,13 @@ Command addNextCommand(CLI::App& app) {
       "  {\"position_m\": [x, y, z], \"elapsed_s\": t, \"direction_of_motion\": [dx, dy, dz],\n"
       "   \"time_cost_active\": false}\n"
       "(direction_of_motion optional, zero = hovering; time_cost_active optional: pass the last\n"
-      "reply's value to keep T(t) latched). status explored (exit 0): no candidate is worth\n"
-      "flying to, fly home. Exit 4 with the reason when no return home can be\n"
-      "planned from the state or the state lies inside a structure. With --out, the remaining\n"
+      "reply's value to keep T(t) latched). status ok, or explored (exit 0): no candidate is\n"
+      "worth flying to, fly home. Without a view, exit 4 with the reply and the reason on stderr:\n"
+      "no_return (no return home can be planned from the state), inside_structure (the state is\n"
+      "in an occupied voxel), outside_area (beyond the planning bounds or the flight area: a\n"
+      "wrong state, map or mission), out_of_time (elapsed plus the return home is past the time\n"
+      "limit: fly home now), no_view (every candidate lacks a path or a return, or is out of\n"
+      "time). With --out, the remaining\n"
       "mission (the chosen views, return, landing) in every waypoint format plus plan.json,\n"
       "replacing the folder's previous set as a whole.\n"
       "The map is read without a lock: MAP.vmap is always one whole checkpoint of the writer\n"
@@ -70,7 +74,7 @@ Command addNextCommand(CLI::App& app) {
     std::vector<mission::RankedCandidate> chosen;
     nlohmann::json reply =
         decideJson(config, setup.polygon_m, map, state, flags->count, &chosen, flags->threads);
-    if (reply["status"] != "ok" && reply["status"] != "explored") {  // the state is unusable: say why, exit 4
+    if (reply["status"] != "ok" && reply["status"] != "explored") {  // no view: say why, exit 4
       std::cout << reply.dump(2) << "\n";
       throw PlanningError(reply["reason"].get<std::string>());
     }

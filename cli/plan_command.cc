@@ -246,7 +246,7 @@ Command addPlanCommand(CLI::App& app) {
         return scene->default_box;
       };
     }
-    MissionSetup setup = loadMission(flags->mission_file, prior, "for plan");
+    MissionSetup setup = loadMission(flags->mission_file, prior, "for plan", flags->prior.empty());
     if (flags->views) {
       setup.config.mission.max_views = *flags->views;
       setup.config.validate();
@@ -255,8 +255,9 @@ Command addPlanCommand(CLI::App& app) {
     mission::MissionPlan plan;
     std::string what;
     if (!scene) {
-      plan = mission::initialSurvey(config, setup.polygon_m);
-      what = "initial survey on the first hull (no prior)";
+      std::string end_reason;
+      plan = mission::initialSurvey(config, setup.polygon_m, &end_reason);
+      what = "initial survey on the first hull (no prior): " + end_reason;
     } else {
       io::SimulatedSensor sensor(scene->mesh, config.camera, config.mission.seed);
       io::checkStartOutsideScene(sensor.renderer(), config.mission.start_m);

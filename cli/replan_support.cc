@@ -22,6 +22,7 @@
 #include "io/pcd_io.h"
 #include "io/plan_io.h"
 #include "mission/routing.h"
+#include "mission/site.h"
 
 namespace vantage::cli {
 
@@ -62,12 +63,12 @@ void checkMission(const MissionSetup& s) {
 }
 
 MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box,
-                         const std::string& geo_use) {
-  return loadMission(path, PriorBox([&](mission::Config&, bool&) { return prior_box; }), geo_use);
+                         const std::string& geo_use, bool survey) {
+  return loadMission(path, PriorBox([&](mission::Config&, bool&) { return prior_box; }), geo_use, survey);
 }
 
 MissionSetup loadMission(const std::string& path, const PriorBox& prior,
-                         const std::string& geo_use) {
+                         const std::string& geo_use, bool survey) {
   MissionSetup s;
   std::string text;
   const std::string name = path == "-" ? "<stdin>" : path;
@@ -94,46 +95,46 @@ MissionSetup loadMission(const std::string& path, const PriorBox& prior,
           std::filesystem::absolute(std::filesystem::path(path).parent_path() / area).lexically_normal().string();
   }
   const std::optional<Box> prior_box = prior ? prior(s.config, start_given) : std::nullopt;
-  const bool polygon = !s.config.area.polygon_file.empty() || !s.config.area.polygon_latlon.empty();
-  if (!s.box_given && !polygon && prior_box) {
+  // The structure's box: the file's, else the prior's, else the flight area's rule.
+  if (!s.box_given && prior_box) {
     s.config.mission.box = *prior_box;
     s.box_given = true;
     if (!start_given) s.config.mission.start_m = defaultStart(*prior_box, s.config.hull.offset_m);
   }
+  // Errors of the mission file's own values name its line (an inline polygon is one of them).
+  const auto located = [&](const ConfigError& e) {
+    return io::locateConfigError(e, path.empty() ? "" : name, text);
+  };
   const mission::AreaOptions& a = s.config.area;
-  if (!a.polygon_file.empty() || !a.polygon_latlon.empty()) {
-    const std::string origin =
-        !a.polygon_file.empty() ? a.polygon_file : std::string("area.polygon_latlon");
-    const std::vector<io::LatLon> ll = !a.polygon_file.empty()
-                                           ? io::readPolygonFile(a.polygon_file)
-                                           : io::parseLatLonList(a.polygon_latlon, origin);
-    std::vector<Eigen::Vector2d> local =
-        io::polygonToLocal(ll, io::GeodeticFrame(s.config.home), origin);  // validates
-    const Eigen::Vector2d home_xy = s.config.mission.start_m.head<2>();
-    for (auto& p : local) p += home_xy;
-    s.polygon_m = std::move(local);
-    if (!s.box_given) {
-      // The polygon's rectangle, inset so that the hull (offset) and the candidates' clearance
-      // around the box still fit inside the polygon (exactly so for a rectangular polygon).
-      Box b = io::boxFromPolygon(s.polygon_m, a.min_height_m, a.max_height_m);
-      const double inset = s.config.hull.offset_m + s.config.candidates.clearance_m + 1.0;
-      for (int k = 0; k < 2; ++k) {
-        if (b.max_m[k] - b.min_m[k] <= 2.0 * inset + s.config.map.voxel_size_m)
-          throw ConfigError("area", "flight area " + origin + ": " +
-                                        (k == 0 ? "east-west" : "north-south") + " extent " +
-                                        formatValue(b.max_m[k] - b.min_m[k]) +
-                                        " m is too small for a box inset by hull.offset_m + "
-                                        "candidates.clearance_m + 1 m = " +
-                                        formatValue(inset) + " m on each side");
-        b.min_m[k] += inset;
-        b.max_m[k] -= inset;
+  try {
+    if (!a.polygon_file.empty() || !a.polygon_latlon.empty()) {
+      const bool inline_polygon = a.polygon_file.empty();
+      const std::string origin = inline_polygon ? std::string("area.polygon_latlon") : a.polygon_file;
+      std::vector<Eigen::Vector2d> local;
+      try {
+        const std::vector<io::LatLon> ll =
+            inline_polygon ? io::parseLatLonList(a.polygon_latlon, origin) : io::readPolygonFile(a.polygon_file);
+        local = io::polygonToLocal(ll, io::GeodeticFrame(s.config.home), origin);  // validates
+      } catch (const InputError& e) {
+        if (!inline_polygon) throw;  // a flight area file: an input error naming it (exit 3)
+        throw ConfigError("area.polygon_latlon", e.what());  // a value of the mission file
       }
-      s.config.mission.box = b;
-      s.box_given = true;
+      const Eigen::Vector2d home_xy = s.config.mission.start_m.head<2>();
+      for (auto& p : local) p += home_xy;
+      s.polygon_m = std::move(local);
+      if (!s.box_given) {
+        s.config.mission.box =
+            mission::structureBoxFromArea(s.polygon_m, s.config.mission.start_m, a, mission::areaInsetM(s.config),
+                                          s.config.map.voxel_size_m, origin);
+        s.box_given = true;
+      }
     }
+    io::validateConfig(s.config, path.empty() ? "" : name, text);
+    checkMission(s);
+    if (survey) mission::checkStartOutsideBox(s.config.mission);
+  } catch (const ConfigError& e) {
+    throw located(e);
   }
-  io::validateConfig(s.config, path.empty() ? "" : name, text);
-  checkMission(s);
   return s;
 }
 
@@ -269,17 +270,11 @@ nlohmann::json decideJson(const mission::Config& config,
   }
   nlohmann::json j;
   j["status"] = mission::decisionStatusName(d.status);
-  if (d.status != mission::DecisionStatus::Ok) {
-    j["reason"] = d.message;
-  } else if (views.empty()) {
-    j["reason"] = d.sampled == 0 ? std::string("no candidate viewpoint could be sampled on the hull")
-                                 : "none of the " + std::to_string(d.sampled) + " candidates is valid: " +
-                                       std::to_string(d.dropped_no_path) + " without a clear path, " +
-                                       std::to_string(d.dropped_no_return) + " without a planned return home, " +
-                                       std::to_string(d.dropped_out_of_time) +
-                                       " dropped by the return guarantee (home out of time)";
-  } else {
-    j["reason"] = "";
+  j["reason"] = d.message;
+  if (d.status == mission::DecisionStatus::Ok && views.empty()) {  // all outside the flight area
+    j["status"] = mission::decisionStatusName(mission::DecisionStatus::NoView);
+    j["reason"] = "none of the " + std::to_string(d.ranked.size()) +
+                  " valid candidates lies inside the flight area polygon with its whole path";
   }
   j["views"] = views;
   j["candidates_sampled"] = d.sampled;

@@ -27,23 +27,25 @@ struct MissionSetup {
   bool box_given = false;                  // the mission file sets the box
 };
 
-// Defaults, then `path` ("" = none); the flight area polygon (area.polygon_file or
-// area.polygon_latlon) converted to the world frame; when the file sets no box: the polygon's
-// rectangle (area heights) inset by hull.offset_m + candidates.clearance_m + 1 m in x and y, else
-// `prior_box` when given (and then, when the file sets no start, the default start south of it).
-// Validated, then the operator checks: ConfigError for a self-intersecting polygon, a box below
-// ground (box_max_m z <= 0), a time limit shorter than take-off and landing (2 * min_altitude_m /
-// cruise_speed_mps + reserve_s), a home (start) outside the flight area. `geo_use` ("for plan")
+// Defaults, then `path` ("" = none), then the structure's box: the file's, else `prior_box`
+// when given (and then, when the file sets no start, the default start south of it), else, with
+// a flight area polygon (area.polygon_file or area.polygon_latlon, converted to the world frame),
+// mission::structureBoxFromArea. Validated, then the operator checks: ConfigError for a
+// self-intersecting polygon, a box below ground (box_max_m z <= 0), a time limit shorter than
+// take-off and landing (2 * min_altitude_m / cruise_speed_mps + reserve_s), a home (start)
+// outside the flight area, and with `survey` (plan without a prior, config --check) a start under
+// the box; each names the file and line of the key when the file sets it. `geo_use` ("for plan")
 // names a command whose output is geo-referenced: then the file must give home: (io::requireHome;
-// no file: ConfigError), else ("") the example home may stand in. A flight area needs home: always.
+// no file: ConfigError), else ("") the example home may stand in. A flight area needs home:
+// always. An inline polygon's errors are ConfigErrors (exit 2), a polygon file's InputErrors.
 MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box = {},
-                         const std::string& geo_use = "");
+                         const std::string& geo_use = "", bool survey = false);
 // The same with the prior's box from `prior`, called once the file is read (before any default
 // box or start): it sees the file's home and start (start_given: the file set mission.start_m)
 // and may fix the start itself, setting start_given (a georeferenced prior starts at home).
 using PriorBox = std::function<std::optional<Box>(mission::Config& config, bool& start_given)>;
 MissionSetup loadMission(const std::string& path, const PriorBox& prior,
-                         const std::string& geo_use = "");
+                         const std::string& geo_use = "", bool survey = false);
 
 // The operator checks of loadMission on an already resolved setup (ConfigError).
 void checkMission(const MissionSetup& setup);

@@ -58,7 +58,10 @@ struct PathOptions {
   std::string planner = "rrt_connect";  // rrt_connect | rrt_star
   int max_iterations = 2000;             // OMPL iterations per query (deterministic end)
   double time_cap_s = 1.0;               // wall-clock guard per query (machine-dependent)
-  bool simplify = true;                  // OMPL path simplification
+  // Shortcut an OMPL path: from each kept point to the farthest later point in clear sight
+  // (our own greedy pass, path_planner.cc; OMPL's PathSimplifier draws random shortcuts from an
+  // RNG it seeds itself, which would make runs with several scoring threads unrepeatable).
+  bool simplify = true;
   double check_step_m = 0.0;             // clearance checks along segments; 0 = voxel_size/2
 
   void validate() const {
@@ -79,7 +82,9 @@ struct PathOptions {
       "OMPL iterations per path query: the search ends there on any machine (repeatable runs)");
     v("time_cap_s", time_cap_s,
       "wall-clock guard per path query; a query it stops fails, the one machine-dependent end");
-    v("simplify", simplify, "simplify OMPL paths");
+    v("simplify", simplify,
+      "shortcut OMPL paths greedily: from each kept point to the farthest one in clear sight "
+      "(deterministic; not OMPL's randomised PathSimplifier)");
     v("check_step_m", check_step_m, "clearance check spacing along a segment; 0 = voxel_size_m/2");
   }
 };

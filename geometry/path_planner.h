@@ -1,6 +1,7 @@
 #pragma once
 // Collision-free paths between viewpoints (MODEL.md sections 6-7): the straight segment when its
-// clearance holds, else OMPL (RRTConnect + shortcutting, or RRT*) inside the flight area.
+// clearance holds, else OMPL (RRTConnect or RRT*) inside the flight area, its path shortcut by our own greedy
+// pass (PathOptions::simplify).
 
 #include <cstdint>
 #include <optional>

@@ -294,6 +294,8 @@ int lineOfNamedField(const YAML::Node& root, const std::string& message) {
 struct YamlWriter {
   std::ostringstream& out;
   bool comments;
+  const std::set<std::string>& unset;  // "section.key" written commented out
+  std::string section;
   void value(double v) { out << formatDouble(v); }
   void value(int v) { out << v; }
   void value(std::uint64_t v) { out << v; }
@@ -309,7 +311,7 @@ struct YamlWriter {
   }
   template <class T>
   void operator()(const char* key, T& field, const char* comment) {
-    out << "  " << key << ": ";
+    out << (unset.count(section + "." + key) ? "  # " : "  ") << key << ": ";
     value(field);
     if (comments && comment && *comment) out << "  # " << comment;
     out << "\n";
@@ -319,11 +321,12 @@ struct YamlWriter {
 struct SectionWriter {
   std::ostringstream& out;
   bool comments;
+  const std::set<std::string>& unset;
   template <class Options>
   void operator()(const char* name, Options& options, const char* comment) {
     if (comments) out << "\n# " << comment << "\n";
     out << name << ":\n";
-    YamlWriter writer{out, comments};
+    YamlWriter writer{out, comments, unset, name};
     options.fields(writer);
   }
 };
@@ -354,21 +357,26 @@ std::set<std::string> overlayConfig(mission::Config& config, const std::string& 
   return set_keys;
 }
 
+ConfigError locateConfigError(const ConfigError& e, const std::string& source_name,
+                              const std::string& source_text) {
+  if (source_name.empty() || std::string(e.what()).rfind(source_name + ":", 0) == 0) return e;  // located already
+  int line = 0;
+  try {
+    const YAML::Node root = YAML::Load(source_text);
+    line = lineOfField(root, e.field());
+    if (line == 0) line = lineOfNamedField(root, e.what());  // a rule between two fields
+  } catch (const YAML::Exception&) {
+  }
+  if (line == 0) return e;
+  return ConfigError(e.field(), source_name + ":" + std::to_string(line) + ": " + e.what());
+}
+
 void validateConfig(const mission::Config& config, const std::string& source_name,
                     const std::string& source_text) {
   try {
     config.validate();
   } catch (const ConfigError& e) {
-    if (source_name.empty()) throw;
-    int line = 0;
-    try {
-      const YAML::Node root = YAML::Load(source_text);
-      line = lineOfField(root, e.field());
-      if (line == 0) line = lineOfNamedField(root, e.what());  // a rule between two fields
-    } catch (const YAML::Exception&) {
-    }
-    if (line == 0) throw;
-    throw ConfigError(e.field(), source_name + ":" + std::to_string(line) + ": " + e.what());
+    throw locateConfigError(e, source_name, source_text);
   }
 }
 
@@ -411,14 +419,15 @@ mission::Config loadConfig(const std::string& path) {
   return parseConfig(readFile(path), name);
 }
 
-std::string configToYaml(const mission::Config& config, bool comments) {
+std::string configToYaml(const mission::Config& config, bool comments,
+                         const std::set<std::string>& unset) {
   std::ostringstream out;
   if (comments)
     out << "# Vantage mission configuration. Units are in the key names (_m metres, _s seconds,\n"
            "# _deg degrees, _rad radians, _mps metres per second). Positions are local ENU metres\n"
            "# (x east, y north, z up, z = 0 the ground) around the home point below.\n";
   mission::Config copy = config;
-  SectionWriter writer{out, comments};
+  SectionWriter writer{out, comments, unset};
   copy.sections(writer);
   return out.str();
 }

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "core/error.h"
 #include "mission/config.h"
 
 namespace vantage::io {
@@ -29,12 +30,19 @@ std::set<std::string> overlayConfig(mission::Config& base, const std::string& te
 void requireHome(const std::set<std::string>& set_keys, const std::string& source_text,
                  const std::string& source_name, const std::string& use);
 
-// The whole configuration as YAML; with comments it is the annotated mission file.
-std::string configToYaml(const mission::Config& config, bool comments = true);
+// The whole configuration as YAML; with comments it is the annotated mission file. The keys in
+// `unset` ("mission.box_min_m") are written commented out ("# box_min_m: ..."): a file read
+// back leaves them unset (the mission box then comes from a prior or a flight area).
+std::string configToYaml(const mission::Config& config, bool comments = true,
+                         const std::set<std::string>& unset = {});
 
 // Writes `config` to `path` atomically (temporary file, then rename).
 void writeConfig(const mission::Config& config, const std::string& path);
 
+// `e` with "NAME:LINE: " in front when the mission file `source_name` (text `source_text`) sets
+// the field it names (or, for a rule between fields, the first field its message names); else `e`.
+ConfigError locateConfigError(const ConfigError& e, const std::string& source_name,
+                              const std::string& source_text);
 // Validates `config`, prefixing a ConfigError with the file and line of the offending key when
 // the configuration was read from `source_name` (empty: no prefix).
 void validateConfig(const mission::Config& config, const std::string& source_name = "",

@@ -1,11 +1,18 @@
 #include "io/export_qgc.h"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
 #include "io/mission_items.h"
 
 namespace vantage::io {
+namespace {
+
+double millis(double seconds) { return std::round(seconds * 1000.0) / 1000.0; }
+
+}  // namespace
 
 std::string qgcPlanText(const mission::MissionPlan& plan, Firmware firmware) {
   using nlohmann::json;
@@ -27,6 +34,14 @@ std::string qgcPlanText(const mission::MissionPlan& plan, Firmware firmware) {
       j["AMSLAltAboveTerrain"] = nullptr;
       j["Altitude"] = item.params[6].value_or(0.0);
       j["AltitudeMode"] = 1;  // relative to home
+      // The predicted timing of the waypoint the item flies to; QGC and MAVSDK read the keys
+      // they know and leave others (a plan saved again by QGC drops it).
+      const mission::Waypoint& w = plan.waypoints[static_cast<std::size_t>(item.waypoint_index)];
+      j["vantage"] = {{"waypoint", item.waypoint_index},
+                      {"kind", waypointKindName(w.kind)},
+                      {"eta_s", millis(w.eta_s)},
+                      {"time_home_s", millis(w.time_home_s)},
+                      {"margin_s", millis(w.margin_s)}};
     }
     jitems.push_back(j);
   }

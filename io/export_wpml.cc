@@ -73,8 +73,14 @@ void header(std::ostringstream& out) {
       << "  <Document>\n";
 }
 
+// A Placemark opened with its position and, as an XML comment (DJI's schema has no element for
+// it), the waypoint's predicted timing.
 void point(std::ostringstream& out, const GeoWaypoint& g) {
+  const mission::Waypoint& w = *g.source;
   out << "      <Placemark>\n"
+      << "        <!-- vantage: " << waypointKindName(w.kind) << ", eta_s " << formatFixed(w.eta_s, 3)
+      << ", time_home_s " << formatFixed(w.time_home_s, 3) << ", margin_s " << formatFixed(w.margin_s, 3)
+      << " -->\n"
       << "        <Point>\n"
       << "          <coordinates>\n"
       << "            " << formatFixed(g.geo.longitude_deg, 12) << ","

@@ -54,6 +54,9 @@ const char* decisionStatusName(DecisionStatus status) {
     case DecisionStatus::NoReturn: return "no_return";
     case DecisionStatus::InsideStructure: return "inside_structure";
     case DecisionStatus::Explored: return "explored";
+    case DecisionStatus::OutsideArea: return "outside_area";
+    case DecisionStatus::OutOfTime: return "out_of_time";
+    case DecisionStatus::NoView: return "no_view";
   }
   return "unknown";
 }
@@ -747,8 +750,28 @@ Decision Explorer::decideNext(const VehicleState& state) {
   m.latched = state.time_cost_latched;
   m.t_latched_s = std::numeric_limits<double>::infinity();
   const auto wall0 = std::chrono::steady_clock::now();
-  Impl::Decide d = m.decide();
   Decision out;
+  // A state no decision can come from (a wrong pose, map or mission file) says so first.
+  const Box bounds = planningBounds(m.config);
+  FlightArea area;
+  area.polygon_m = m.geofence_m;
+  const Eigen::Vector3d& p = state.position_m;
+  const bool in_bounds = p.x() >= bounds.min_m.x() && p.x() <= bounds.max_m.x() && p.y() >= bounds.min_m.y() &&
+                         p.y() <= bounds.max_m.y() && p.z() <= bounds.max_m.z();  // (on the ground below 0: fine)
+  if (!in_bounds) {
+    out.status = DecisionStatus::OutsideArea;
+    out.message = "the vehicle's position " + formatValue(state.position_m) + " lies outside the planning bounds " +
+                  formatValue(bounds.min_m) + " .. " + formatValue(bounds.max_m) +
+                  " (the box grown by the hull offset, the clearance and 4 voxels, and the start): "
+                  "wrong state, map or mission file?";
+    return out;
+  }
+  if (!area.containsXY(state.position_m.head<2>())) {
+    out.status = DecisionStatus::OutsideArea;
+    out.message = "the vehicle's position " + formatValue(state.position_m) + " lies outside the flight area polygon";
+    return out;
+  }
+  Impl::Decide d = m.decide();
   out.status = d.status;
   out.message = d.message;
   out.sampled = d.sampled;
@@ -759,9 +782,23 @@ Decision Explorer::decideNext(const VehicleState& state) {
   out.dropped_no_path = d.no_path;
   out.dropped_no_return = d.no_return;
   out.dropped_out_of_time = d.out_of_time;
-  if (out.status == DecisionStatus::Ok && m.exploredNow(d)) {
+  const MissionOptions& mo = m.config.mission;
+  if (out.status == DecisionStatus::Ok && mo.return_guarantee && state.elapsed_s + d.back.time_s > mo.time_limit_s) {
+    out.status = DecisionStatus::OutOfTime;
+    out.message = "elapsed_s " + formatValue(state.elapsed_s) + " s plus the return home " + formatValue(d.back.time_s) +
+                  " s is past mission.time_limit_s " + formatValue(mo.time_limit_s) +
+                  " s: fly home now (return_path_m)";
+  } else if (out.status == DecisionStatus::Ok && m.exploredNow(d)) {
     out.status = DecisionStatus::Explored;
     out.message = Impl::exploredMessage(d) + "; fly home";
+  } else if (out.status == DecisionStatus::Ok && d.best < 0) {
+    out.status = DecisionStatus::NoView;
+    out.message = d.sampled == 0 ? std::string("no candidate viewpoint could be sampled on the hull")
+                                 : "none of the " + std::to_string(d.sampled) + " candidates is valid: " +
+                                       std::to_string(d.no_path) + " without a clear path, " +
+                                       std::to_string(d.no_return) + " without a planned return home, " +
+                                       std::to_string(d.out_of_time) +
+                                       " dropped by the return guarantee (home out of time)";
   }
   for (const Scored& c : d.cands) {
     if (!c.valid) continue;
@@ -779,6 +816,7 @@ Decision Explorer::decideNext(const VehicleState& state) {
   }
   std::stable_sort(out.ranked.begin(), out.ranked.end(),
                    [](const RankedCandidate& a, const RankedCandidate& b) { return a.utility > b.utility; });
+  if (out.status == DecisionStatus::OutOfTime) out.ranked.clear();  // home now: no view to fly to
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
 }

@@ -108,8 +108,13 @@ enum class DecisionStatus {
   NoReturn,         // no clear return home can be planned from the vehicle's position
   InsideStructure,  // the vehicle's position lies in an occupied voxel of the map
   Explored,         // no candidate is worth its motion (MissionOptions::stop_when_explored): go home
+  // In flight only (decideNext; a simulated exploration never reaches them):
+  OutsideArea,      // the position lies outside the planning bounds or the flight area polygon
+  OutOfTime,        // elapsed time plus the return home exceeds the time limit: fly home now
+  NoView,           // every candidate was dropped (no path, no return, or out of time)
 };
-// "ok", "no_return", "inside_structure", "explored": the decision's "status" in JSON replies.
+// "ok", "no_return", "inside_structure", "explored", "outside_area", "out_of_time", "no_view":
+// the decision's "status" in JSON replies.
 const char* decisionStatusName(DecisionStatus status);
 
 // One scored candidate of a decision, with its utility breakdown.
@@ -127,7 +132,7 @@ struct RankedCandidate {
 struct Decision {
   DecisionStatus status = DecisionStatus::Ok;
   std::string message;                   // why the status is not Ok, for the operator
-  std::vector<RankedCandidate> ranked;   // the valid candidates, best utility first (none unless Ok)
+  std::vector<RankedCandidate> ranked;   // the valid candidates, best utility first (Ok and Explored only)
   int sampled = 0;                       // candidates on the hull
   double t_critical_s = 0, return_time_s = 0;  // from the vehicle's position now
   std::vector<Eigen::Vector3d> return_path_m;  // the planned return from the vehicle (empty: none)

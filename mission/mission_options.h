@@ -73,9 +73,13 @@ struct MissionOptions {
   }
   template <class V>
   void fields(V& v) {
-    v("box_min_m", box.min_m, "exploration box, minimum corner [x, y, z] (local ENU)");
+    v("box_min_m", box.min_m,
+      "the structure's box, minimum corner [x, y, z] (local ENU); unset: from plan --prior, else "
+      "from area (README), else this default");
     v("box_max_m", box.max_m, "exploration box, maximum corner [x, y, z]");
-    v("start_m", start_m, "start and landing point [x, y, z] on the ground");
+    v("start_m", start_m,
+      "start and landing point [x, y, z] on the ground, the home point; unset: south of a prior's "
+      "box, else this default");
     v("time_limit_s", time_limit_s, "t_max: the vehicle must be home by then");
     v("max_views", max_views, "viewpoint budget");
     v("cruise_speed_mps", cruise_speed_mps, "v, cruise speed (also climb and descent)");

@@ -11,6 +11,7 @@
 #include "geometry/candidates.h"
 #include "geometry/hull.h"
 #include "mission/routing.h"
+#include "mission/site.h"
 #include "mission/timeline.h"
 
 namespace vantage::mission {
@@ -23,21 +24,16 @@ Timeline::TimeHome timeHomeOn(const MapRouter& router) {
 
 }  // namespace
 
-MissionPlan initialSurvey(const Config& config, const std::vector<Eigen::Vector2d>& polygon_m) {
+MissionPlan initialSurvey(const Config& config, const std::vector<Eigen::Vector2d>& polygon_m,
+                          std::string* end_reason) {
   const auto& mo = config.mission;
-  const Eigen::Vector3d start_in_box(mo.start_m.x(), mo.start_m.y(),
-                                     std::clamp(mo.start_m.z(), mo.box.min_m.z(), mo.box.max_m.z()));
-  if (mo.box.contains(start_in_box))
-    throw ConfigError("mission.start_m",
-                      "mission.start_m = " + formatValue(mo.start_m) +
-                          " lies under the box, which is all unknown before the flight: no take-off "
-                          "is possible; put the start outside the box");
+  checkStartOutsideBox(mo);
   const VoxelGrid grid(mo.box, config.map);  // all unknown
   const geometry::Hull hull = geometry::buildHull(grid, config.hull);
   const MapRouter router(config, polygon_m, grid);
   std::mt19937_64 rng(mo.seed);
   geometry::CandidateOptions opts = config.candidates;
-  opts.count = std::min(opts.count, mo.max_views);
+  opts.count = mo.max_views;  // one candidate place per view wanted (not candidates.count)
   std::vector<geometry::Candidate> cands =
       geometry::sampleCandidates(hull, router.field(), router.area(), mo.box, opts, config.camera, rng);
   if (cands.empty())
@@ -71,15 +67,25 @@ MissionPlan initialSurvey(const Config& config, const std::vector<Eigen::Vector2
 
   Timeline timeline(config, polygon_m);
   bool first = true;
-  int views = 0;
+  int views = 0, no_path = 0, no_return = 0;
+  bool out_of_time = false;
   for (const Key& k : keys) {
     const Eigen::Vector3d target = cands[k.index].pose.position_m;
     const geometry::PathResult pr = router.pathTo(timeline.position(), target);
-    if (!pr.reachable) continue;
+    if (!pr.reachable) {
+      ++no_path;
+      continue;
+    }
     const Router::Return back = router.returnFrom(target);
-    if (!back.planned) continue;  // MODEL 6: only a planned return counts
+    if (!back.planned) {  // MODEL 6: only a planned return counts
+      ++no_return;
+      continue;
+    }
     const double arrive_s = timeline.timeS() + pr.path.lengthM() / mo.cruise_speed_mps + mo.hover_per_view_s;
-    if (mo.return_guarantee && arrive_s + back.time_s + mo.reserve_s > mo.time_limit_s) break;
+    if (mo.return_guarantee && arrive_s + back.time_s + mo.reserve_s > mo.time_limit_s) {
+      out_of_time = true;
+      break;
+    }
     timeline.fly(pr.path, timeHomeOn(router), true, first);  // the first leg starts with the take-off climb
     first = false;
     ++views;
@@ -92,6 +98,16 @@ MissionPlan initialSurvey(const Config& config, const std::vector<Eigen::Vector2
   const Router::Return back = router.returnFrom(timeline.position());
   if (!back.planned) throw PlanningError("no return home can be planned from the last survey view: " + back.reason);
   timeline.land(back.path);
+  if (end_reason) {
+    *end_reason = std::to_string(views) + " of mission.max_views " + std::to_string(mo.max_views) + " views on " +
+                  std::to_string(cands.size()) + " candidate places of the first hull";
+    if (out_of_time) *end_reason += "; stopped by the return guarantee (home within the time limit)";
+    if (no_path + no_return > 0)
+      *end_reason += "; skipped " + std::to_string(no_path) + " without a clear path, " +
+                     std::to_string(no_return) + " without a planned return";
+    if (static_cast<int>(cands.size()) < mo.max_views)
+      *end_reason += "; fewer places than views: the flight area or the altitude band leaves no room for more";
+  }
   return timeline.finish(timeline.criticalTimeFromWaypoints());
 }
 

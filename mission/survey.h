@@ -3,6 +3,7 @@
 // next`'s remaining mission. Their paths follow mission/routing.h and their timing is the
 // mission timeline's (mission/timeline.h), as in the simulated exploration.
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -18,9 +19,12 @@ namespace vantage::mission {
 // in altitude bands of about hull.offset_m, each band by azimuth around the box centre (starting
 // at the home's azimuth, alternating direction), flown from take-off, stopped before the first
 // view that would break the return-home guarantee, ending with return and landing. Its
-// t_critical is the timeline's (Timeline::criticalTimeFromWaypoints). PlanningError when no view
-// can be flown; ConfigError for a start under the box.
-MissionPlan initialSurvey(const Config& config, const std::vector<Eigen::Vector2d>& polygon_m);
+// t_critical is the timeline's (Timeline::criticalTimeFromWaypoints). It samples mission.max_views
+// candidate places (not candidates.count: the survey's views are its candidates). `end_reason`
+// (if given) receives how many views it has and why not more. PlanningError when no view can be
+// flown; ConfigError for a start under the box.
+MissionPlan initialSurvey(const Config& config, const std::vector<Eigen::Vector2d>& polygon_m,
+                          std::string* end_reason = nullptr);
 
 // The remaining mission from `state`: a clear path to each of `views` in turn (each planned from
 // the previous one; the sequence stops at the start or at the first view that cannot be reached

@@ -34,3 +34,10 @@ endif()
 
 # The example must keep building and running.
 add_test(NAME example_next_view COMMAND example_next_view)
+
+# Every ```sh block of the README runs as printed, in order, in a fresh folder (vantage and the
+# examples' programs on PATH).
+add_test(NAME readme_examples
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme/run_examples.sh ${PROJECT_SOURCE_DIR}/README.md
+                 $<TARGET_FILE_DIR:vantage>)
+set_tests_properties(readme_examples PROPERTIES TIMEOUT 1200)

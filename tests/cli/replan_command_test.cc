@@ -232,6 +232,7 @@ TEST(PlanCommand, AUtmPriorIsPlacedAroundTheHomePoint) {
 struct BadMission {
   const char* name;
   const char* yaml;
+  int line;  // of the key the message is about, 0 when the file does not set it
   const char* message;
 };
 
@@ -243,8 +244,15 @@ TEST_P(PlanRejects, WithItsOwnMessage) {
   writeFile(dir + "/m.yaml", std::string(kExampleHome) + c.yaml);
   const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --out " + dir + "/out");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_EQ(errorLine(r.out), c.message) << r.out;
+  // The line of the offending key, counted in the file: the example home's 4 lines, then c.yaml
+  // (0: the file does not set it, the message names the field).
+  const std::string where = c.line > 0 ? dir + "/m.yaml:" + std::to_string(c.line) + ": " : "";
+  EXPECT_EQ(errorLine(r.out), where + c.message) << r.out;
   EXPECT_FALSE(fs::exists(dir + "/out/plan.json"));
+  // config --check runs the same checks with the same message.
+  const Outcome check = runVantage("config --check " + dir + "/m.yaml");
+  EXPECT_EQ(check.code, 2) << check.out;
+  EXPECT_EQ(errorLine(check.out), errorLine(r.out));
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -252,23 +260,23 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         BadMission{
             "box_below_ground",
-            "mission:\n  box_min_m: [-5.0, -5.0, -10.0]\n  box_max_m: [5.0, 5.0, 0.0]\n",
+            "mission:\n  box_min_m: [-5.0, -5.0, -10.0]\n  box_max_m: [5.0, 5.0, 0.0]\n", 7,
             "mission.box_max_m = [5, 5, 0]: the box is below ground (its top must be above z = 0, "
             "the home's height)"},
-        BadMission{"short_time_limit", "mission:\n  time_limit_s: 20.0\n",
+        BadMission{"short_time_limit", "mission:\n  time_limit_s: 20.0\n", 6,
                    "mission.time_limit_s = 20: shorter than take-off and landing (2 * "
                    "mission.min_altitude_m / mission.cruise_speed_mps + mission.reserve_s = 34 s)"},
         BadMission{
             "home_outside_area",
             // A 0.002 degree square about 1 km north of home.
             "area:\n  polygon_latlon: \"50.735,7.085; 50.735,7.087; 50.737,7.087; 50.737,7.085\"\n"
-            "mission:\n  box_min_m: [-5.0, -5.0, 0.0]\n  box_max_m: [5.0, 5.0, 10.0]\n",
+            "mission:\n  box_min_m: [-5.0, -5.0, 0.0]\n  box_max_m: [5.0, 5.0, 10.0]\n", 0,
             "mission.start_m = [0, -23, 0]: the home (start) point is outside the flight area "
             "polygon"},
         BadMission{
             "self_intersecting_polygon",
             // A bow tie around home: edges 0-1 and 2-3 cross.
-            "area:\n  polygon_latlon: \"50.725,7.085; 50.727,7.087; 50.725,7.087; 50.727,7.085\"\n",
+            "area:\n  polygon_latlon: \"50.725,7.085; 50.727,7.087; 50.725,7.087; 50.727,7.085\"\n", 6,
             "flight area area.polygon_latlon: edge 0-1 crosses edge 2-3: the polygon must not "
             "intersect itself"}),
     [](const testing::TestParamInfo<BadMission>& i) { return std::string(i.param.name); });
@@ -440,36 +448,60 @@ TEST(Replanning, RenderIntegrateNextEndToEnd) {
   EXPECT_FALSE(fs::exists(dir + "/rest2"));
 }
 
-// A state from which no return can be planned, or inside the structure, gets no views: the
-// reply says why (status, reason) and next exits 4.
-TEST(NextCommand, AStateWithoutAReturnOrInsideTheStructureExitsFour) {
+// A state no view can come from gets none: the reply says why (status, reason), the reason goes
+// to stderr and next exits 4. The cases: beyond the planning bounds (a wrong pose, map or
+// mission), past the time limit, without a planned return, inside the structure.
+TEST(NextCommand, AStateWithoutAViewSaysWhyAndExitsFour) {
   const std::string dir = tempDir("noreturn");
   const std::string mission = writeFile(dir + "/m.yaml", kHouseMission);
   renderHouse(dir + "/f1", "0,-14,5,90");
   Outcome r = runVantage("integrate --map " + dir + "/map --mission " + mission + " " + dir + "/f1/depth.png");
   ASSERT_EQ(r.code, 0) << r.out;
-  // 9 km east: outside the planning bounds, so no path home can be planned from there.
-  writeFile(dir + "/far.json", R"({"position_m": [9000, -14, 5], "elapsed_s": 30})");
-  r = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir + "/far.json", false);
-  EXPECT_EQ(r.code, 4) << r.out;
-  nlohmann::json j = nlohmann::json::parse(r.out);
+  const auto next = [&](const std::string& name, const std::string& state) {
+    writeFile(dir + "/" + name + ".json", state);
+    const Outcome o = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir + "/" + name + ".json", false);
+    EXPECT_EQ(o.code, 4) << o.out;
+    const Outcome err = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir + "/" + name + ".json");
+    nlohmann::json j = nlohmann::json::parse(o.out);
+    EXPECT_TRUE(j.at("views").empty());
+    EXPECT_EQ(errorLine(err.out), j.at("reason").get<std::string>()) << err.out;
+    return j;
+  };
+  // 9 km east: far outside the planning bounds.
+  nlohmann::json j = next("far", R"({"position_m": [9000, -14, 5], "elapsed_s": 30})");
+  EXPECT_EQ(j.at("status"), "outside_area");
+  EXPECT_NE(j.at("reason").get<std::string>().find("[9000, -14, 5] lies outside the planning bounds"), std::string::npos);
+  // At 1500 s of a 1200 s mission (kHouseMission's limit): fly home now, the return is in the reply.
+  j = next("late", R"({"position_m": [0, -14, 5], "elapsed_s": 1500})");
+  EXPECT_EQ(j.at("status"), "out_of_time");
+  EXPECT_NE(j.at("reason").get<std::string>().find("elapsed_s 1500 s plus the return home"), std::string::npos);
+  EXPECT_FALSE(j.at("return_path_m").empty());
+  // The centre of an occupied (non-ground) voxel of the map: inside the house's wall; a free or
+  // unknown voxel beside it lies within the 1 m clearance, so no path home starts there.
+  const vantage::VoxelGrid map = vantage::io::loadMap(dir + "/map");
+  std::int64_t wall_voxel = -1;
+  Eigen::Vector3d beside(NAN, NAN, NAN);
+  for (std::int64_t i = 0; i < map.size() && wall_voxel < 0; ++i) {
+    if (map.state(i) != vantage::VoxelState::Occupied || map.isGround(i) || map.center(i).z() <= 2.0) continue;
+    for (const Eigen::Vector3i step : {Eigen::Vector3i(1, 0, 0), Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0),
+                                       Eigen::Vector3i(0, -1, 0)}) {
+      const Eigen::Vector3i k = map.key(i) + step;
+      if (map.inside(k) && map.state(map.index(k.x(), k.y(), k.z())) != vantage::VoxelState::Occupied) {
+        wall_voxel = i;
+        beside = map.center(k);
+        break;
+      }
+    }
+  }
+  ASSERT_GE(wall_voxel, 0);
+  const auto at = [](const Eigen::Vector3d& p) {
+    return "{\"position_m\": [" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) +
+           "], \"elapsed_s\": 30}";
+  };
+  j = next("beside", at(beside));
   EXPECT_EQ(j.at("status"), "no_return");
   EXPECT_NE(j.at("reason").get<std::string>().find("no return home can be planned"), std::string::npos) << j.dump();
-  EXPECT_TRUE(j.at("views").empty());
-  r = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir + "/far.json");
-  EXPECT_NE(errorLine(r.out).find("no return home can be planned"), std::string::npos) << r.out;
-  // The centre of an occupied (non-ground) voxel of the map: inside the house's wall.
-  const vantage::VoxelGrid map = vantage::io::loadMap(dir + "/map");
-  Eigen::Vector3d wall(NAN, NAN, NAN);
-  for (std::int64_t i = 0; i < map.size() && std::isnan(wall.x()); ++i)
-    if (map.state(i) == vantage::VoxelState::Occupied && !map.isGround(i) && map.center(i).z() > 2.0) wall = map.center(i);
-  ASSERT_FALSE(std::isnan(wall.x()));
-  writeFile(dir + "/inside.json", "{\"position_m\": [" + std::to_string(wall.x()) + ", " +
-                                      std::to_string(wall.y()) + ", " + std::to_string(wall.z()) +
-                                      "], \"elapsed_s\": 30}");
-  r = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir + "/inside.json", false);
-  EXPECT_EQ(r.code, 4) << r.out;
-  j = nlohmann::json::parse(r.out);
+  j = next("inside", at(map.center(wall_voxel)));
   EXPECT_EQ(j.at("status"), "inside_structure");
 }
 

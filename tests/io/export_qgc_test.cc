@@ -43,13 +43,15 @@ TEST(ExportQgc, SameStructureAsQgcFiles) {
   EXPECT_EQ(ours["mission"]["plannedHomePosition"], json::array({50.7260, 7.0863, 60.0}));
 
   // Key sets per item kind, as QGC writes them: positional items carry the three altitude keys,
-  // command items (camera, RTL) do not.
-  const std::set<std::string> nav_keys = keys(square["mission"]["items"][0]);
+  // command items (camera, RTL) do not; ours add "vantage" (the predicted timing) to positional
+  // items, a key QGC's and MAVSDK's loaders leave alone.
+  std::set<std::string> nav_keys = keys(square["mission"]["items"][0]);
   std::set<std::string> cmd_keys;
   for (const json& item : sample["mission"]["items"])
     if (item["command"] == 2000) cmd_keys = keys(item);
   ASSERT_EQ(nav_keys.size(), 9u);
   ASSERT_EQ(cmd_keys.size(), 6u);
+  nav_keys.insert("vantage");
   const json& items = ours["mission"]["items"];
   int jump = 1;
   for (const json& item : items) {
@@ -88,6 +90,33 @@ TEST(ExportQgc, SameStructureAsQgcFiles) {
   EXPECT_EQ(fence[0]["inclusion"], true);
   EXPECT_EQ(fence[0]["version"], 1);
   EXPECT_EQ(fence[0]["polygon"].size(), 4u);
+}
+
+// Each positional item carries the timing of its waypoint, rounded to the millisecond. The first
+// view of the square plan is 10 m east of the take-off point, 20 m up, at 2 m/s: ETA 5 s, home
+// sqrt(10^2 + 20^2) / 2 = 11.180 s away, margin 1200 - 5 - 11.180 = 1183.820 s.
+TEST(ExportQgc, PositionalItemsCarryTheWaypointTiming) {
+  const mission::MissionPlan plan = test::squarePlan();
+  const json items = json::parse(qgcPlanText(plan, Firmware::Px4))["mission"]["items"];
+  ASSERT_EQ(items[2]["command"], 16);
+  const json& t = items[2]["vantage"];
+  EXPECT_EQ(t["waypoint"], 1);
+  EXPECT_EQ(t["kind"], "view");
+  EXPECT_DOUBLE_EQ(t["eta_s"].get<double>(), 5.0);
+  EXPECT_DOUBLE_EQ(t["time_home_s"].get<double>(), 11.18);
+  EXPECT_DOUBLE_EQ(t["margin_s"].get<double>(), 1183.82);
+  int positional = 0;
+  for (const json& item : items) {
+    if (!item.contains("Altitude")) {
+      EXPECT_FALSE(item.contains("vantage")) << item.dump();  // commands have no waypoint of their own
+      continue;
+    }
+    const auto& w = plan.waypoints[item["vantage"]["waypoint"].get<std::size_t>()];
+    EXPECT_NEAR(item["vantage"]["eta_s"].get<double>(), w.eta_s, 5e-4);
+    EXPECT_NEAR(item["vantage"]["margin_s"].get<double>(), w.margin_s, 5e-4);
+    ++positional;
+  }
+  EXPECT_EQ(positional, static_cast<int>(plan.waypoints.size()));
 }
 
 TEST(ExportQgc, Px4HeadingInParam4AndPositionsRoundTrip) {

@@ -128,5 +128,20 @@ TEST(ExportWpml, PerWaypointHeadingGimbalAndPhoto) {
   EXPECT_EQ(photos, 8u);
 }
 
+// Both files carry each waypoint's timing as an XML comment inside its Placemark (the square
+// plan's first view: ETA 5 s, home 11.180 s away, margin 1183.820 s; see export_qgc_test.cc).
+TEST(ExportWpml, PlacemarksCarryTheWaypointTimingAsComments) {
+  const mission::MissionPlan plan = test::squarePlan();
+  for (const std::string& kml : {wpmlTemplateKml(plan), wpmlWaylines(plan)}) {
+    EXPECT_NE(kml.find("<Placemark>\n        <!-- vantage: view, eta_s 5.000, time_home_s 11.180, margin_s "
+                       "1183.820 -->\n        <Point>"),
+              std::string::npos);
+    std::size_t comments = 0;
+    for (std::size_t p = kml.find("<!-- vantage: "); p != std::string::npos; p = kml.find("<!-- vantage: ", p + 1))
+      ++comments;
+    EXPECT_EQ(comments, 9u);  // one per Placemark
+  }
+}
+
 }  // namespace
 }  // namespace vantage::io

@@ -1,0 +1,67 @@
+#include "mission/site.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "core/check.h"
+#include "core/error.h"
+
+namespace vantage::mission {
+
+double areaInsetM(const Config& config) {
+  return config.hull.offset_m + config.candidates.clearance_m + 1.0;
+}
+
+Box structureBoxFromArea(const std::vector<Eigen::Vector2d>& polygon_m, const Eigen::Vector3d& start_m,
+                         const AreaOptions& area, double inset_m, double min_extent_m,
+                         const std::string& origin) {
+  Eigen::Vector2d lo = polygon_m.front(), hi = polygon_m.front();
+  for (const auto& p : polygon_m) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  for (int k = 0; k < 2; ++k)
+    if (hi[k] - lo[k] - 2.0 * inset_m < min_extent_m)
+      throw ConfigError("area", "flight area " + origin + ": " + (k == 0 ? "east-west" : "north-south") +
+                                    " extent " + formatValue(hi[k] - lo[k]) +
+                                    " m is too small for a box inset by hull.offset_m + "
+                                    "candidates.clearance_m + 1 m = " +
+                                    formatValue(inset_m) + " m on each side");
+  lo.array() += inset_m;
+  hi.array() -= inset_m;
+  const Eigen::Vector2d s = start_m.head<2>();
+  const Eigen::Vector2d nearest = s.cwiseMax(lo).cwiseMin(hi);
+  if ((s - nearest).norm() < inset_m) {
+    // The parts east, west, north and south of the start, each inset_m away from it.
+    std::array<std::pair<Eigen::Vector2d, Eigen::Vector2d>, 4> parts = {{
+        {{std::max(lo.x(), s.x() + inset_m), lo.y()}, hi},
+        {lo, {std::min(hi.x(), s.x() - inset_m), hi.y()}},
+        {{lo.x(), std::max(lo.y(), s.y() + inset_m)}, hi},
+        {lo, {hi.x(), std::min(hi.y(), s.y() - inset_m)}},
+    }};
+    double best_area = -1.0;
+    for (const auto& [a, b] : parts) {
+      const Eigen::Vector2d e = b - a;
+      if (e.x() < min_extent_m || e.y() < min_extent_m) continue;
+      if (e.prod() > best_area) best_area = e.prod(), lo = a, hi = b;
+    }
+    if (best_area < 0)
+      throw ConfigError("mission.box_min_m",
+                        "flight area " + origin + ": the home (start) " + formatValue(start_m) +
+                            " leaves no part of the flight area at least " + formatValue(min_extent_m) +
+                            " m wide beside it for the structure (kept " + formatValue(inset_m) +
+                            " m from the start): give the structure's box, mission.box_min_m and "
+                            "mission.box_max_m");
+  }
+  return Box{Eigen::Vector3d(lo.x(), lo.y(), area.min_height_m), Eigen::Vector3d(hi.x(), hi.y(), area.max_height_m)};
+}
+
+void checkStartOutsideBox(const MissionOptions& mo) {
+  const Eigen::Vector3d start_in_box(mo.start_m.x(), mo.start_m.y(),
+                                     std::clamp(mo.start_m.z(), mo.box.min_m.z(), mo.box.max_m.z()));
+  if (mo.box.contains(start_in_box))
+    throw ConfigError("mission.start_m",
+                      "mission.start_m = " + formatValue(mo.start_m) +
+                          " lies under the box, which is all unknown before the flight: no take-off "
+                          "is possible; put the start outside the box (or give a prior: plan --prior)");
+}
+
+}  // namespace vantage::mission

@@ -1,0 +1,34 @@
+#pragma once
+// The site of a mission: what the operator means by the flight area (where the drone may fly)
+// and by the box (the structure to reconstruct), and the checks that tie them to the start.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/box.h"
+#include "mission/config.h"
+
+namespace vantage::mission {
+
+// The structure's box when the mission gives only a flight area polygon (world frame x, y): the
+// polygon's bounding rectangle inset by `inset_m` on every side (so that the hull and the
+// candidates' clearance around the box stay inside a rectangular area), from
+// area.min_height_m to area.max_height_m above home. A start (home) within `inset_m` of that
+// rectangle would take off under the hull or the box: the box is then the largest of the four
+// parts of the rectangle east, west, north or south of the start at `inset_m` from it (ties in
+// that order), so that the start keeps the same clearance. ConfigError naming `origin` when no
+// part is at least `min_extent_m` wide on both axes: then the mission file must give the box.
+Box structureBoxFromArea(const std::vector<Eigen::Vector2d>& polygon_m, const Eigen::Vector3d& start_m,
+                         const AreaOptions& area, double inset_m, double min_extent_m,
+                         const std::string& origin);
+
+// The clearance structureBoxFromArea keeps: hull.offset_m + candidates.clearance_m + 1 m.
+double areaInsetM(const Config& config);
+
+// ConfigError (mission.start_m) when the start lies under the box: before the flight the box is
+// all unknown, so no take-off is possible there (the survey of `plan`, mission/survey.h).
+void checkStartOutsideBox(const MissionOptions& mission);
+
+}  // namespace vantage::mission
