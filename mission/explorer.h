@@ -160,7 +160,10 @@ class Explorer {
   void setGeofence(std::vector<Eigen::Vector2d> polygon_m);
 
   // One decision from `state` on the current map, nothing flown: the candidates ranked by
-  // utility. Deterministic for the configuration's seed.
+  // utility. Deterministic for the configuration's seed. A state outside planningBounds() or the
+  // geofence is OutsideArea (nothing scored); with the return guarantee, elapsed time plus the
+  // return beyond the time limit is OutOfTime (the return path given, no candidate); no valid
+  // candidate is NoView.
   Decision decideNext(const VehicleState& state);
 
  private:
