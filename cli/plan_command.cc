@@ -153,7 +153,8 @@ void printPlanSummary(const mission::MissionPlan& plan, const std::string& dir,
   std::cout
       << line << "outputs: " << dir
       << "/ (mission.plan, mission.waypoints, mission_litchi*.csv, mission.kml, mission.geojson, "
-         "mission.kmz, timeline.csv, plan.json, run.yaml)\n";
+         "mission.kmz, timeline.csv, plan.json, run.yaml; camera poses for photogrammetry: geo.txt, "
+         "colmap_images.txt, colmap_positions.txt, camera_poses.csv)\n";
 }
 
 }  // namespace

@@ -28,6 +28,7 @@ struct CameraOptions {
   double mount_pitch_deg = 45.0;    // below horizontal (paper 4.1)
   double max_range_m = 20.0;        // sensor range (paper 4.1)
   double frame_rate_hz = 20.0;      // (paper 4.1)
+  bool record_legs = false;         // the camera records along the legs (photogrammetry poses)
   double sigma_img_px = 1.0;        // image-point std (paper 3.3)
   bool depth_noise = false;         // stereo-like noise on simulated depth
   double depth_noise_coeff_per_m = 0.001;  // noise std = coeff * range^2 (m)
@@ -64,6 +65,9 @@ struct CameraOptions {
     v("mount_pitch_deg", mount_pitch_deg, "camera mount pitch below horizontal");
     v("max_range_m", max_range_m, "sensor range");
     v("frame_rate_hz", frame_rate_hz, "frame rate");
+    v("record_legs", record_legs,
+      "the camera records along the legs at frame_rate_hz (photogrammetry poses for every frame); "
+      "false: photos at the views only");
     v("sigma_img_px", sigma_img_px, "image-point standard deviation (paper 3.3)");
     v("depth_noise", depth_noise, "add stereo-like noise to simulated depth");
     v("depth_noise_coeff_per_m", depth_noise_coeff_per_m, "noise std = coeff * range^2");

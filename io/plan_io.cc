@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/export_common.h"
@@ -85,20 +86,23 @@ std::string planJsonText(const mission::MissionPlan& plan) {
                          {"trigger_camera", w.trigger_camera}});
   json fence = json::array();
   for (const Eigen::Vector2d& p : plan.geofence_m) fence.push_back(json::array({p.x(), p.y()}));
-  const json root = {{"format", kFormat},
-                     {"version", kVersion},
-                     {"home",
-                      {{"latitude_deg", plan.home.latitude_deg},
-                       {"longitude_deg", plan.home.longitude_deg},
-                       {"altitude_amsl_m", plan.home.altitude_amsl_m}}},
-                     {"start_m", vec3(plan.start_m)},
-                     {"time_limit_s", plan.time_limit_s},
-                     {"cruise_speed_mps", plan.cruise_speed_mps},
-                     {"t_critical_s", plan.t_critical_s},
-                     {"geofence_m", fence},
-                     {"max_altitude_m", plan.max_altitude_m},
-                     {"return_planned", plan.return_planned},
-                     {"waypoints", waypoints}};
+  json root = {{"format", kFormat},
+               {"version", kVersion},
+               {"home",
+                {{"latitude_deg", plan.home.latitude_deg},
+                 {"longitude_deg", plan.home.longitude_deg},
+                 {"altitude_amsl_m", plan.home.altitude_amsl_m}}},
+               {"start_m", vec3(plan.start_m)},
+               {"time_limit_s", plan.time_limit_s},
+               {"cruise_speed_mps", plan.cruise_speed_mps},
+               {"t_critical_s", plan.t_critical_s},
+               {"geofence_m", fence},
+               {"max_altitude_m", plan.max_altitude_m},
+               {"return_planned", plan.return_planned},
+               {"leg_frame_rate_hz", plan.leg_frame_rate_hz},
+               {"waypoints", waypoints}};
+  if (plan.camera_axis_xy_m.allFinite())  // unknown (NaN) for plans read from older files
+    root["camera_axis_xy_m"] = json::array({plan.camera_axis_xy_m.x(), plan.camera_axis_xy_m.y()});
   return root.dump(2) + "\n";
 }
 
@@ -127,6 +131,17 @@ mission::MissionPlan parsePlanJson(const std::string& text, const std::string& o
   plan.max_altitude_m = r.number(root, "max_altitude_m", "");
   // Written since 2026-12-17; older plans always ended with a return.
   plan.return_planned = root.contains("return_planned") ? r.boolean(root, "return_planned", "") : true;
+  // Written since 2026-12-17; older plans had photos at the views only and no recorded axis.
+  if (root.contains("camera_axis_xy_m"))
+    plan.camera_axis_xy_m = r.numbers(root.at("camera_axis_xy_m"), 2, "camera_axis_xy_m");
+  if (root.contains("leg_frame_rate_hz")) {
+    plan.leg_frame_rate_hz = r.number(root, "leg_frame_rate_hz", "");
+    if (!(plan.leg_frame_rate_hz >= 0 && plan.leg_frame_rate_hz <= 1000))
+      r.fail("leg_frame_rate_hz",
+             "must be in [0, 1000] Hz (got " + formatValue(plan.leg_frame_rate_hz) + ")");
+    if (plan.leg_frame_rate_hz > 0 && !plan.camera_axis_xy_m.allFinite())
+      r.fail("camera_axis_xy_m", "is missing (needed when leg_frame_rate_hz > 0)");
+  }
   const json& fence = r.member(root, "geofence_m", "");
   if (!fence.is_array()) r.fail("geofence_m", "must be an array of [x, y] pairs");
   for (std::size_t i = 0; i < fence.size(); ++i)

@@ -2,6 +2,7 @@
 // The result of planning: waypoints in the local ENU frame with predicted timing, ready for the
 // exporters in io/. Home (the start) is the origin of the geodetic frame.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,13 @@ struct MissionPlan {
   // false: no clear return home could be planned from the last waypoint (status no_return): the
   // plan ends there and exporters add no return-to-launch (an unchecked straight line).
   bool return_planned = true;
+  // The vertical axis the camera faces on every leg (local xy, paper 3.2); NaN when unknown (a
+  // plan.json written before 2026-12-17).
+  Eigen::Vector2d camera_axis_xy_m =
+      Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  // > 0: the camera also records along the legs at this rate (camera.record_legs, frame_rate_hz);
+  // 0: photos at the views only.
+  double leg_frame_rate_hz = 0.0;
 };
 
 }  // namespace vantage::mission

@@ -18,6 +18,8 @@ Timeline::Timeline(const Config& config, const std::vector<Eigen::Vector2d>& geo
   plan_.time_limit_s = config.mission.time_limit_s;
   plan_.cruise_speed_mps = config.mission.cruise_speed_mps;
   plan_.max_altitude_m = config.mission.max_altitude_m;
+  plan_.camera_axis_xy_m = axis_xy_;
+  plan_.leg_frame_rate_hz = config.camera.record_legs ? config.camera.frame_rate_hz : 0.0;
   if (geofence_m.size() >= 3) {
     plan_.geofence_m = geofence_m;
   } else {

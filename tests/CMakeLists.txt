@@ -40,4 +40,5 @@ add_test(NAME example_next_view COMMAND example_next_view)
 add_test(NAME readme_examples
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme/run_examples.sh ${PROJECT_SOURCE_DIR}/README.md
                  $<TARGET_FILE_DIR:vantage>)
-set_tests_properties(readme_examples PROPERTIES TIMEOUT 1200)
+# COST: the longest test (some 2 min), started first so that it overlaps the others.
+set_tests_properties(readme_examples PROPERTIES TIMEOUT 1200 COST 1000)

@@ -58,7 +58,8 @@ TEST(ExportCommand, BadInputExitCodes) {
   const ExportRun format = runVantage("export --plan " + dir + " --format gpx --out " + dir + "/m.gpx");
   EXPECT_EQ(format.exit_code, 2);
   EXPECT_EQ(format.output,
-            "vantage: error: --format = \"gpx\": must be one of plan, wpl, litchi, kml, geojson, wpml\n");
+            "vantage: error: --format = \"gpx\": must be one of plan, wpl, litchi, kml, geojson, wpml, "
+            "odm, colmap, colmap-positions, metashape\n");
   const ExportRun missing = runVantage("export --plan " + dir + "/none --format kml --out " + dir + "/m.kml");
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_EQ(missing.output, "vantage: error: " + dir + "/none: no such file\n");

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -46,8 +47,16 @@ TEST(PlanCommand, DefaultsPlanAsTheyAreWithEveryExport) {
   EXPECT_NE(r.out.find("waypoints: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("t_critical: "), std::string::npos) << r.out;
   for (const char* f : {"mission.plan", "mission.waypoints", "mission_litchi.csv", "mission.kml",
-                        "mission.geojson", "mission.kmz", "timeline.csv", "plan.json", "run.yaml"})
+                        "mission.geojson", "mission.kmz", "timeline.csv", "plan.json", "run.yaml", "geo.txt",
+                        "colmap_images.txt", "colmap_positions.txt", "camera_poses.csv"})
     EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
+  // One photo per view (40): geo.txt has the projection line first, then a comment, then a line
+  // per image.
+  const std::string geo = readBytes(dir + "/out/geo.txt");
+  EXPECT_EQ(geo.rfind("EPSG:4326\n#", 0), 0u);
+  std::size_t images = 0;
+  for (std::size_t p = geo.find("\nIMG_"); p != std::string::npos; p = geo.find("\nIMG_", p + 1)) ++images;
+  EXPECT_EQ(images, 40u);
   const nlohmann::json plan = loadJson(dir + "/out/plan.json");
   const auto& wps = plan.at("waypoints");
   ASSERT_GE(wps.size(), 3u);
@@ -433,6 +442,8 @@ TEST(Replanning, RenderIntegrateNextEndToEnd) {
   for (const auto& w : wps) views += w.at("kind") == "view" ? 1 : 0;
   EXPECT_EQ(views, 2);
   EXPECT_TRUE(fs::exists(dir + "/rest/mission.plan"));
+  EXPECT_TRUE(fs::exists(dir + "/rest/geo.txt"));  // the poses of the two views
+  EXPECT_TRUE(fs::exists(dir + "/rest/camera_poses.csv"));
 
   // Without home: the reply (local frame) is given, the waypoint files (WGS84) are refused.
   const std::string local = writeFile(dir + "/local.yaml", kHouseMission);
@@ -483,7 +494,7 @@ TEST(NextCommand, AStateWithoutAViewSaysWhyAndExitsFour) {
   Eigen::Vector3d beside(NAN, NAN, NAN);
   for (std::int64_t i = 0; i < map.size() && wall_voxel < 0; ++i) {
     if (map.state(i) != vantage::VoxelState::Occupied || map.isGround(i) || map.center(i).z() <= 2.0) continue;
-    for (const Eigen::Vector3i step : {Eigen::Vector3i(1, 0, 0), Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0),
+    for (const Eigen::Vector3i& step : {Eigen::Vector3i(1, 0, 0), Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0),
                                        Eigen::Vector3i(0, -1, 0)}) {
       const Eigen::Vector3i k = map.key(i) + step;
       if (map.inside(k) && map.state(map.index(k.x(), k.y(), k.z())) != vantage::VoxelState::Occupied) {

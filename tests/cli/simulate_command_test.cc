@@ -82,7 +82,8 @@ TEST(SimulateCommand, WritesEveryOutputWithTheDocumentedColumns) {
   for (const std::string f : {"run.yaml", "scene.json", "map.ot", "map.vmap", "map.bt", "uncertainty.svg",
                               "explored.svg", "path_length.svg", "direction_histogram.svg",
                               "path_top.svg", "path_side.svg", "mission/mission.plan",
-                              "mission/mission.waypoints", "mission/mission.kml"}) {
+                              "mission/mission.waypoints", "mission/mission.kml", "mission/geo.txt",
+                              "mission/colmap_images.txt", "mission/camera_poses.csv"}) {
     std::ifstream in(dir + "/" + f);
     EXPECT_TRUE(in.good()) << f;
   }

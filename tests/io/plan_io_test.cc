@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "export_test_plan.h"
 #include "io/export_all.h"
+#include "io/export_photogrammetry.h"
 #include "io/timeline.h"
 
 namespace vantage::io {
@@ -46,6 +47,54 @@ TEST(PlanIo, SaveLoadIsExact) {
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+}
+
+TEST(PlanIo, TheCameraAxisAndLegFrameRateSurviveTheRoundTrip) {
+  mission::MissionPlan plan = test::squarePlan();
+  plan.camera_axis_xy_m = Eigen::Vector2d(0.25, -23.5);
+  plan.leg_frame_rate_hz = 20.0;
+  const mission::MissionPlan back = parsePlanJson(planJsonText(plan), "plan.json");
+  EXPECT_EQ(back.camera_axis_xy_m, plan.camera_axis_xy_m);
+  EXPECT_EQ(back.leg_frame_rate_hz, 20.0);
+  EXPECT_EQ(planJsonText(back), planJsonText(plan));
+  // An unknown axis (NaN) is left out, not written as null.
+  EXPECT_EQ(planJsonText(test::squarePlan()).find("camera_axis_xy_m"), std::string::npos);
+}
+
+TEST(PlanIo, OlderPlansWithoutAxisOrFrameRateLoad) {
+  std::string text = planJsonText(test::squarePlan());
+  text = std::regex_replace(text, std::regex("\\s*\"leg_frame_rate_hz\": 0\\.0,"), "");
+  ASSERT_EQ(text.find("leg_frame_rate_hz"), std::string::npos);
+  const mission::MissionPlan old = parsePlanJson(text, "plan.json");
+  EXPECT_FALSE(old.camera_axis_xy_m.allFinite());  // unknown
+  EXPECT_EQ(old.leg_frame_rate_hz, 0.0);           // photos at the views only
+  // Frames without an axis, or at a bad rate, are errors naming the key.
+  mission::MissionPlan plan = test::squarePlan();
+  plan.leg_frame_rate_hz = 20.0;
+  try {
+    parsePlanJson(planJsonText(plan), "p/plan.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "p/plan.json: camera_axis_xy_m is missing (needed when leg_frame_rate_hz > 0)");
+  }
+  plan.camera_axis_xy_m = Eigen::Vector2d(0, 0);
+  plan.leg_frame_rate_hz = -1.0;
+  try {
+    parsePlanJson(planJsonText(plan), "p/plan.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "p/plan.json: leg_frame_rate_hz must be in [0, 1000] Hz (got -1)");
+  }
+  const std::string bad_axis = std::regex_replace(planJsonText(test::squarePlan()),
+                                                  std::regex("\"geofence_m\""),
+                                                  "\"camera_axis_xy_m\": [1],\n  \"geofence_m\"");
+  try {
+    parsePlanJson(bad_axis, "p/plan.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "p/plan.json: camera_axis_xy_m must be an array of 2 numbers");
+  }
 }
 
 TEST(PlanIo, AReturnThatWasNotPlannedSurvivesTheRoundTrip) {
@@ -115,13 +164,16 @@ TEST(Timeline, OneRowPerWaypoint) {
 TEST(ExportAll, WritesEveryFormat) {
   const std::string dir = test::tempDir("all") + "/mission";
   const std::vector<std::string> paths = exportAll(test::squarePlan(), dir, Firmware::Px4);
-  EXPECT_EQ(paths.size(), 7u);
+  EXPECT_EQ(paths.size(), 11u);
   for (const char* name : {"mission.plan", "mission.waypoints", "mission_litchi.csv", "mission.kml",
-                           "mission.geojson", "mission.kmz", "timeline.csv"})
+                           "mission.geojson", "mission.kmz", "timeline.csv", "geo.txt",
+                           "colmap_images.txt", "colmap_positions.txt", "camera_poses.csv"})
     EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/" + name)) << name;
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
-  EXPECT_EQ(files, 7);  // no temporary left
+  EXPECT_EQ(files, 11);  // no temporary left
+  EXPECT_EQ(test::readText(dir + "/geo.txt"), odmGeoText(test::squarePlan()));
+  EXPECT_EQ(test::readText(dir + "/camera_poses.csv"), photoReferenceCsv(test::squarePlan()));
   const std::vector<std::string> split = exportAll(test::longPlan(250), dir + "2", Firmware::ArduPilot);
   EXPECT_TRUE(std::filesystem::is_regular_file(dir + "2/mission_litchi_3.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir + "2/mission_litchi.csv"));
@@ -130,7 +182,9 @@ TEST(ExportAll, WritesEveryFormat) {
     parseExportFormat("gpx");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "--format = \"gpx\": must be one of plan, wpl, litchi, kml, geojson, wpml");
+    EXPECT_STREQ(e.what(),
+                 "--format = \"gpx\": must be one of plan, wpl, litchi, kml, geojson, wpml, odm, "
+                 "colmap, colmap-positions, metashape");
   }
 }
 
