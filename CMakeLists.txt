@@ -30,6 +30,11 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(assimp 5.2 REQUIRED)   # assimp::assimp (io/assimp_reader.cc only)
+# Debian's libzip config names the zipcmp/zipmerge tools of libzip-tools and fails without them:
+# use its pkg-config file instead (target PkgConfig::LIBZIP).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip>=1.7)
 find_package(Threads REQUIRED)
 
 # OMPL 1.5.2 exports only variables: wrap them once.

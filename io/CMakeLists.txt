@@ -6,5 +6,6 @@ add_library(vantage::io ALIAS vantage_io)
 target_link_libraries(vantage_io
   PUBLIC vantage::mission vantage::geometry vantage::core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json embree vantage::geographiclib PNG::PNG ZLIB::ZLIB
+          assimp::assimp PkgConfig::LIBZIP
           Threads::Threads)
 target_compile_definitions(vantage_io PRIVATE VANTAGE_SHARE_DIR="${VANTAGE_SHARE_DIR}")

@@ -91,9 +91,9 @@ class GltfFile {
  public:
   explicit GltfFile(std::string path) : path_(std::move(path)) {}
 
-  RawMesh read() {
+  std::optional<RawMesh> read() {
     load();
-    checkExtensions();
+    if (needsDraco()) return std::nullopt;
     RawMesh mesh;
     for (const auto& [node, parent] : rootNodes()) addNodeTree(node, parent, mesh);
     if (mesh.triangles.empty())
@@ -201,16 +201,33 @@ class GltfFile {
     buffers_.resize(array("buffers").size());
   }
 
-  void checkExtensions() const {
+  // True when the file needs Draco, which Assimp decodes; InputError for an extension that
+  // neither reads. Assimp ignores EXT_mesh_gpu_instancing and misreads KHR_mesh_quantization:
+  // a Draco file that also uses either is refused.
+  bool needsDraco() const {
+    bool draco = false;
     for (const auto& e : array("extensionsRequired")) {
       const std::string name = e.is_string() ? e.get<std::string>() : jsonForMessage(e);
+      if (name == "KHR_draco_mesh_compression") {
+        draco = true;
+        continue;
+      }
       if (extensionReadable(name)) continue;
-      const bool compressed =
-          name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression";
       fail("extensionsRequired",
            "the file needs " + name + ", which Vantage does not read" +
-               (compressed ? " (write the file uncompressed, e.g. gltf-transform copy)" : ""));
+               (name == "EXT_meshopt_compression"
+                    ? " (write the file uncompressed, e.g. gltf-transform copy)"
+                    : ""));
     }
+    if (!draco) return false;
+    for (const char* key : {"extensionsUsed", "extensionsRequired"})
+      for (const auto& e : array(key))
+        if (e == "KHR_mesh_quantization" || e == "EXT_mesh_gpu_instancing")
+          fail(key, "the file uses KHR_draco_mesh_compression with " + e.get<std::string>() +
+                        ": Vantage reads Draco through Assimp, which misreads " +
+                        e.get<std::string>() +
+                        " (write the file without Draco, e.g. gltf-transform copy)");
+    return true;
   }
 
   const std::string& buffer(std::size_t b) {
@@ -597,6 +614,6 @@ class GltfFile {
 
 }  // namespace
 
-RawMesh readGltf(const std::string& path) { return GltfFile(path).read(); }
+std::optional<RawMesh> readGltf(const std::string& path) { return GltfFile(path).read(); }
 
 }  // namespace vantage::io::detail

@@ -8,11 +8,13 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "core/check.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/assimp_reader.h"
 #include "io/gltf_reader.h"
 
 namespace vantage::io {
@@ -397,84 +399,45 @@ RawMesh readObj(const std::string& path) {
   return std::move(p.mesh);
 }
 
-// ---------------------------------------------------------------- STL
+// ---------------------------------------------------------------- through Assimp
 
-RawMesh readStl(const std::string& path) {
-  const std::string data = readFile(path);
-  RawMesh mesh;
-  auto addTriangle = [&](const Eigen::Vector3d* v, std::size_t t) {
-    for (int j = 0; j < 3; ++j)
-      if (!v[j].allFinite())
-        throw InputError(path + ": triangle " + std::to_string(t) + " has a non-finite coordinate");
-    const int base = static_cast<int>(mesh.vertices.size());
-    mesh.vertices.insert(mesh.vertices.end(), {v[0], v[1], v[2]});
-    mesh.triangles.emplace_back(base, base + 1, base + 2);
-  };
-
+// Assimp tells a binary STL from an ascii one by its size (84 + 50 bytes a triangle); a binary
+// file cut short would only get "Failed to determine STL storage representation".
+void checkStlSize(const std::string& path, const std::string& data) {
   std::size_t first = 0;
   while (first < data.size() && std::isspace(static_cast<unsigned char>(data[first]))) ++first;
-  const bool starts_solid = data.compare(first, 5, "solid") == 0;
+  if (data.compare(first, 5, "solid") == 0) return;  // ascii, or a binary one that says "solid"
+  if (data.size() < 84)
+    throw InputError(path + ": truncated binary STL: " + std::to_string(data.size()) +
+                     " bytes, shorter than the 84-byte header");
   std::uint32_t n = 0;
-  if (data.size() >= 84) std::memcpy(&n, data.data() + 80, 4);  // little-endian hosts only
-  const bool binary_size_ok = data.size() >= 84 && data.size() == 84 + 50ull * n;
-  if (binary_size_ok || !starts_solid) {
-    if (data.size() < 84)
-      throw InputError(path + ": truncated binary STL: " + std::to_string(data.size()) +
-                       " bytes, shorter than the 84-byte header");
-    if (!binary_size_ok)
-      throw InputError(path + ": truncated binary STL: the header announces " + std::to_string(n) +
-                       " triangles (" + std::to_string(84 + 50ull * n) + " bytes) but the file has " +
-                       std::to_string(data.size()) + " bytes");
-    for (std::uint32_t t = 0; t < n; ++t) {
-      const char* rec = data.data() + 84 + 50ull * t;
-      Eigen::Vector3f f[3];
-      for (int j = 0; j < 3; ++j) std::memcpy(f[j].data(), rec + 12 + 12 * j, 12);
-      const Eigen::Vector3d v[3] = {f[0].cast<double>(), f[1].cast<double>(), f[2].cast<double>()};
-      addTriangle(v, t);
-    }
-  } else {
-    std::istringstream in(data);
-    std::string word;
-    std::vector<Eigen::Vector3d> loop;
-    std::size_t t = 0;
-    while (in >> word) {
-      if (word == "vertex") {
-        Eigen::Vector3d v;
-        std::string c[3];
-        in >> c[0] >> c[1] >> c[2];
-        for (int a = 0; a < 3; ++a) {
-          if (c[a].empty()) throw InputError(path + ": truncated ascii STL: the file ends inside a vertex");
-          char* stop = nullptr;
-          v[a] = std::strtod(c[a].c_str(), &stop);
-          if (*stop != '\0')
-            throw InputError(path + ": ascii STL: \"" + c[a] + "\" is not a number (triangle " +
-                             std::to_string(t) + ")");
-        }
-        loop.push_back(v);
-      } else if (word == "endloop") {
-        if (loop.size() < 3)
-          throw InputError(path + ": ascii STL: triangle " + std::to_string(t) + " has fewer than 3 vertices");
-        for (std::size_t j = 1; j + 1 < loop.size(); ++j) {
-          const Eigen::Vector3d tri[3] = {loop[0], loop[j], loop[j + 1]};
-          addTriangle(tri, t);
-        }
-        loop.clear();
-        ++t;
-      }
-    }
-    if (!loop.empty()) throw InputError(path + ": truncated ascii STL: the file ends inside a facet");
-  }
-  if (mesh.triangles.empty()) throw InputError(path + ": the mesh has no triangles");
-  return mesh;
+  std::memcpy(&n, data.data() + 80, 4);  // little-endian hosts only
+  if (data.size() != 84 + 50ull * n)
+    throw InputError(path + ": truncated binary STL: the header announces " + std::to_string(n) +
+                     " triangles (" + std::to_string(84 + 50ull * n) + " bytes) but the file has " +
+                     std::to_string(data.size()) + " bytes");
 }
+
+const char* const kSupported = ".ply, .obj, .gltf, .glb, .stl, .dae, .fbx, .3ds";
 
 RawMesh readRawMesh(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (ext == ".ply") return readPly(path);
   if (ext == ".obj") return readObj(path);
-  if (ext == ".stl") return readStl(path);
-  if (ext == ".gltf" || ext == ".glb") return detail::readGltf(path);
-  throw InputError(path + ": unknown mesh format \"" + ext + "\" (supported: .ply, .obj, .stl, .gltf, .glb)");
+  if (ext == ".gltf" || ext == ".glb") {
+    if (std::optional<RawMesh> mesh = detail::readGltf(path)) return std::move(*mesh);
+    return detail::readWithAssimp(path, "", detail::AssimpFormat::Gltf);  // Draco
+  }
+  using detail::AssimpFormat;
+  AssimpFormat format;
+  if (ext == ".stl") format = AssimpFormat::Stl;
+  else if (ext == ".dae") format = AssimpFormat::Collada;
+  else if (ext == ".fbx") format = AssimpFormat::Fbx;
+  else if (ext == ".3ds") format = AssimpFormat::ThreeDs;
+  else throw InputError(path + ": unknown mesh format \"" + ext + "\" (supported: " + kSupported + ")");
+  const std::string bytes = readFile(path);
+  if (format == AssimpFormat::Stl) checkStlSize(path, bytes);
+  return detail::readWithAssimp(path, bytes, format);
 }
 
 }  // namespace

@@ -1,110 +1,133 @@
 #include "io/zip_reader.h"
 
-#include <zlib.h>
+#include <zip.h>
 
 #include <cstdint>
-#include <cstring>
 
 #include "core/error.h"
-#include "io/little_endian.h"
-#include "io/zip_writer.h"
 
 namespace vantage::io {
 namespace {
 
-using detail::readLe16;
-using detail::readLe32;
+// libzip's text for an error code.
+std::string libzipText(int code) {
+  zip_error_t error;
+  zip_error_init_with_code(&error, code);
+  const std::string text = zip_error_strerror(&error);
+  zip_error_fini(&error);
+  return text;
+}
 
-struct Member {
-  std::string name;
-  std::uint32_t flags = 0, method = 0, crc = 0, compressed = 0, size = 0, local_offset = 0;
+// An archive opened read-only over bytes the caller keeps alive.
+class Archive {
+ public:
+  Archive(const std::string& zip, const std::string& origin) {
+    const InputError not_zip(origin + ": not a ZIP archive, or a truncated one (no end of central directory record)");
+    if (zip.size() < 22) throw not_zip;  // shorter than an end of central directory record
+    zip_error_t error;
+    zip_error_init(&error);
+    zip_source_t* source = zip_source_buffer_create(zip.data(), zip.size(), 0, &error);
+    if (source != nullptr) archive_ = zip_open_from_source(source, ZIP_RDONLY, &error);
+    const int code = zip_error_code_zip(&error);
+    zip_error_fini(&error);
+    if (archive_ != nullptr) return;
+    if (source != nullptr) zip_source_free(source);
+    if (code == ZIP_ER_NOZIP) throw not_zip;
+    if (code == ZIP_ER_INCONS) throw InputError(origin + ": damaged ZIP archive (" + libzipText(code) + ")");
+    throw InputError(origin + ": cannot read the ZIP archive (" + libzipText(code) + ")");
+  }
+  ~Archive() { zip_discard(archive_); }  // frees the source too
+  Archive(const Archive&) = delete;
+  Archive& operator=(const Archive&) = delete;
+
+  zip_t* get() const { return archive_; }
+
+ private:
+  zip_t* archive_ = nullptr;
 };
 
-// The central directory, found through its end record (the last 22 bytes, or before a comment).
-std::vector<Member> centralDirectory(const std::string& zip, const std::string& origin) {
-  const InputError not_zip(origin + ": not a ZIP archive, or a truncated one (no end of central directory record)");
-  if (zip.size() < 22) throw not_zip;
-  std::size_t end = std::string::npos;
-  const std::size_t lowest = zip.size() > 22 + 65535 ? zip.size() - 22 - 65535 : 0;
-  for (std::size_t at = zip.size() - 22 + 1; at-- > lowest;)
-    if (readLe32(zip, at) == 0x06054b50u) {
-      end = at;
-      break;
-    }
-  if (end == std::string::npos) throw not_zip;
-  const std::uint32_t count = readLe16(zip, end + 10), dir_size = readLe32(zip, end + 12), dir_at = readLe32(zip, end + 16);
-  if (static_cast<std::uint64_t>(dir_at) + dir_size > end)
-    throw InputError(origin + ": truncated ZIP archive: the central directory lies beyond the file");
-  std::vector<Member> out;
-  std::size_t at = dir_at;
-  for (std::uint32_t k = 0; k < count; ++k) {
-    if (at + 46 > end || readLe32(zip, at) != 0x02014b50u)
-      throw InputError(origin + ": damaged ZIP archive: central directory entry " + std::to_string(k));
-    Member m;
-    m.flags = readLe16(zip, at + 8);
-    m.method = readLe16(zip, at + 10);
-    m.crc = readLe32(zip, at + 16);
-    m.compressed = readLe32(zip, at + 20);
-    m.size = readLe32(zip, at + 24);
-    const std::uint32_t name_len = readLe16(zip, at + 28), extra_len = readLe16(zip, at + 30), comment_len = readLe16(zip, at + 32);
-    m.local_offset = readLe32(zip, at + 42);
-    if (at + 46 + name_len > end)
-      throw InputError(origin + ": damaged ZIP archive: central directory entry " + std::to_string(k));
-    m.name = zip.substr(at + 46, name_len);
-    out.push_back(m);
-    at += 46 + name_len + extra_len + comment_len;
+class MemberFile {
+ public:
+  explicit MemberFile(zip_file_t* f) : file_(f) {}
+  ~MemberFile() {
+    if (file_ != nullptr) zip_fclose(file_);
   }
-  return out;
+  MemberFile(const MemberFile&) = delete;
+  MemberFile& operator=(const MemberFile&) = delete;
+  zip_file_t* get() const { return file_; }
+
+ private:
+  zip_file_t* file_;
+};
+
+// The message for libzip's error `code` while reading member `where`.
+InputError memberError(const std::string& where, int code) {
+  switch (code) {
+    case ZIP_ER_CRC: return InputError(where + ": CRC-32 mismatch (damaged archive)");
+    case ZIP_ER_NOPASSWD:
+    case ZIP_ER_WRONGPASSWD:
+    case ZIP_ER_ENCRNOTSUPP: return InputError(where + " is encrypted");
+    case ZIP_ER_EOF: return InputError(where + " is truncated");
+    case ZIP_ER_ZLIB:
+    case ZIP_ER_COMPRESSED_DATA: return InputError(where + ": damaged deflate data (" + libzipText(code) + ")");
+    default: return InputError(where + ": damaged ZIP archive (" + libzipText(code) + ")");
+  }
 }
 
 }  // namespace
 
 std::vector<std::string> zipMemberNames(const std::string& zip, const std::string& origin) {
+  const Archive archive(zip, origin);
   std::vector<std::string> names;
-  for (const Member& m : centralDirectory(zip, origin)) names.push_back(m.name);
+  const zip_int64_t n = zip_get_num_entries(archive.get(), 0);
+  for (zip_int64_t k = 0; k < n; ++k) {
+    const char* name = zip_get_name(archive.get(), static_cast<zip_uint64_t>(k), 0);
+    if (name == nullptr)
+      throw InputError(origin + ": damaged ZIP archive: central directory entry " + std::to_string(k));
+    names.emplace_back(name);
+  }
   return names;
 }
 
 std::string zipMember(const std::string& zip, const std::string& name, const std::string& origin) {
-  for (const Member& m : centralDirectory(zip, origin)) {
-    if (m.name != name) continue;
-    const std::string where = origin + ": member " + name;
-    if (m.flags & 1u) throw InputError(where + " is encrypted");
-    if (m.method != 0 && m.method != 8)
-      throw InputError(where + " uses compression method " + std::to_string(m.method) +
-                       " (only stored and deflated members can be read)");
-    const std::size_t at = m.local_offset;
-    if (at + 30 > zip.size() || readLe32(zip, at) != 0x04034b50u)
-      throw InputError(where + ": damaged ZIP archive (no local header at offset " + std::to_string(at) + ")");
-    const std::size_t data = at + 30 + readLe16(zip, at + 26) + readLe16(zip, at + 28);
-    if (data + m.compressed > zip.size()) throw InputError(where + " is truncated");
-    // Deflate expands at most 1032 times (RFC 1951: a 258-byte match in about 2 bits).
-    if (m.method == 8 && m.size > 1032ull * m.compressed)
-      throw InputError(where + " declares " + std::to_string(m.size) + " bytes uncompressed from " +
-                       std::to_string(m.compressed) +
-                       " compressed: more than deflate can expand (at most 1032 times)");
-    std::string out(m.size, '\0');
-    if (m.method == 0) {
-      if (m.compressed != m.size) throw InputError(where + ": damaged ZIP archive (stored sizes differ)");
-      std::memcpy(out.data(), zip.data() + data, m.size);
-    } else {
-      z_stream z{};
-      if (inflateInit2(&z, -MAX_WBITS) != Z_OK) throw InputError(where + ": cannot start inflating");
-      z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(zip.data() + data));
-      z.avail_in = m.compressed;
-      z.next_out = reinterpret_cast<Bytef*>(out.data());
-      z.avail_out = m.size;
-      const int rc = inflate(&z, Z_FINISH);
-      const uLong produced = z.total_out;
-      const std::string why = z.msg ? z.msg : "wrong size";
-      inflateEnd(&z);
-      if (rc != Z_STREAM_END || produced != m.size)
-        throw InputError(where + ": damaged deflate data (" + why + ")");
-    }
-    if (crc32(out) != m.crc) throw InputError(where + ": CRC-32 mismatch (damaged archive)");
-    return out;
+  const Archive archive(zip, origin);
+  const zip_int64_t index = zip_name_locate(archive.get(), name.c_str(), 0);
+  if (index < 0) throw InputError(origin + ": the archive has no member " + name);
+  const std::string where = origin + ": member " + name;
+  zip_stat_t st;
+  zip_stat_init(&st);
+  if (zip_stat_index(archive.get(), static_cast<zip_uint64_t>(index), 0, &st) != 0)
+    throw memberError(where, zip_error_code_zip(zip_get_error(archive.get())));
+  if ((st.valid & ZIP_STAT_ENCRYPTION_METHOD) && st.encryption_method != ZIP_EM_NONE)
+    throw InputError(where + " is encrypted");
+  if (st.comp_method != ZIP_CM_STORE && st.comp_method != ZIP_CM_DEFLATE)
+    throw InputError(where + " uses compression method " + std::to_string(st.comp_method) +
+                     " (only stored and deflated members can be read)");
+  // Deflate expands at most 1032 times (RFC 1951: a 258-byte match in about 2 bits).
+  if (st.comp_method == ZIP_CM_DEFLATE && st.size > 1032ull * st.comp_size)
+    throw InputError(where + " declares " + std::to_string(st.size) + " bytes uncompressed from " +
+                     std::to_string(st.comp_size) +
+                     " compressed: more than deflate can expand (at most 1032 times)");
+  if (st.comp_method == ZIP_CM_STORE && st.size != st.comp_size)
+    throw InputError(where + ": damaged ZIP archive (stored sizes differ)");
+  if (st.comp_size > zip.size()) throw InputError(where + " is truncated");
+  const MemberFile file(zip_fopen_index(archive.get(), static_cast<zip_uint64_t>(index), 0));
+  if (file.get() == nullptr) throw memberError(where, zip_error_code_zip(zip_get_error(archive.get())));
+  // Read to the end, one byte past the declared size: libzip checks the CRC-32 there.
+  std::string out(static_cast<std::size_t>(st.size) + 1, '\0');
+  std::size_t got = 0;
+  for (;;) {
+    const zip_int64_t n = zip_fread(file.get(), out.data() + got, out.size() - got);
+    if (n < 0) throw memberError(where, zip_error_code_zip(zip_file_get_error(file.get())));
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+    if (got == out.size()) break;
   }
-  throw InputError(origin + ": the archive has no member " + name);
+  if (got != st.size)
+    throw InputError(where + ": damaged ZIP archive (" + std::to_string(got) + " bytes instead of the " +
+                     std::to_string(st.size) + " its directory declares)");
+  out.resize(got);
+  return out;
 }
 
 }  // namespace vantage::io

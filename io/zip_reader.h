@@ -1,5 +1,5 @@
 #pragma once
-// Reading one member of a ZIP archive (stored or deflated), enough for KMZ files.
+// Reading the members of a ZIP archive held in memory (KMZ files), through libzip.
 
 #include <string>
 #include <vector>

@@ -1,95 +1,104 @@
 #include "io/zip_writer.h"
 
-#include <array>
+#include <zip.h>
+#include <zlib.h>
+
+#include <cstdio>
 
 #include "core/error.h"
 
 namespace vantage::io {
 namespace {
 
-void put16(std::string& out, std::uint32_t v) {
-  out.push_back(static_cast<char>(v & 0xff));
-  out.push_back(static_cast<char>((v >> 8) & 0xff));
-}
-void put32(std::string& out, std::uint32_t v) {
-  put16(out, v & 0xffff);
-  put16(out, v >> 16);
-}
+constexpr zip_uint16_t kDosTime = 0;                         // 00:00:00
+constexpr zip_uint16_t kDosDate = (0u << 9) | (1u << 5) | 1u;  // 1980-01-01
 
-constexpr std::uint32_t kDosTime = 0;                       // 00:00:00
-constexpr std::uint32_t kDosDate = (0u << 9) | (1u << 5) | 1u;  // 1980-01-01
+std::string libzipText(zip_error_t* error) { return zip_error_strerror(error); }
+
+// A buffer source the archive writes into; the caller keeps it past zip_close.
+class Buffer {
+ public:
+  Buffer() {
+    zip_error_t error;
+    zip_error_init(&error);
+    source_ = zip_source_buffer_create(nullptr, 0, 0, &error);
+    if (source_ == nullptr) {
+      const std::string why = libzipText(&error);
+      zip_error_fini(&error);
+      throw InputError("zip archive: cannot make a memory buffer (" + why + ")");
+    }
+    zip_error_fini(&error);
+    zip_source_keep(source_);  // zip_close releases it once; this reference keeps it
+  }
+  ~Buffer() { zip_source_free(source_); }
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+  zip_source_t* get() const { return source_; }
+
+  // The bytes written.
+  std::string bytes() const {
+    std::string out;
+    if (zip_source_open(source_) != 0) fail("open");
+    if (zip_source_seek(source_, 0, SEEK_END) != 0) fail("seek");
+    const zip_int64_t size = zip_source_tell(source_);
+    if (size < 0 || zip_source_seek(source_, 0, SEEK_SET) != 0) fail("seek");
+    out.resize(static_cast<std::size_t>(size));
+    const zip_int64_t n = size == 0 ? 0 : zip_source_read(source_, out.data(), out.size());
+    zip_source_close(source_);
+    if (n != size) fail("read");
+    return out;
+  }
+
+ private:
+  [[noreturn]] void fail(const char* what) const {
+    throw InputError(std::string("zip archive: cannot ") + what + " the written buffer (" +
+                     zip_error_strerror(zip_source_error(source_)) + ")");
+  }
+  zip_source_t* source_ = nullptr;
+};
 
 }  // namespace
 
 std::uint32_t crc32(const std::string& data) {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t crc = 0xFFFFFFFFu;
-  for (unsigned char byte : data) crc = table[(crc ^ byte) & 0xff] ^ (crc >> 8);
-  return crc ^ 0xFFFFFFFFu;
+  const uLong seed = ::crc32_z(0L, Z_NULL, 0);
+  return static_cast<std::uint32_t>(
+      ::crc32_z(seed, reinterpret_cast<const Bytef*>(data.data()), data.size()));
 }
 
 std::string zipStored(const std::vector<std::pair<std::string, std::string>>& entries) {
-  std::string out;
-  std::string central;
-  for (const auto& [name, content] : entries) {
-    if (content.size() >= 0xFFFFFFFFu || name.size() >= 0xFFFFu || out.size() >= 0xFFFFFFFFu)
-      throw InputError("zip entry " + name + ": too large for a ZIP archive without ZIP64");
-    const std::uint32_t crc = crc32(content);
-    const auto size = static_cast<std::uint32_t>(content.size());
-    const auto offset = static_cast<std::uint32_t>(out.size());
-    put32(out, 0x04034b50u);  // local file header
-    put16(out, 10);           // version needed: 1.0 (stored)
-    put16(out, 0);            // flags
-    put16(out, 0);            // method: stored
-    put16(out, kDosTime);
-    put16(out, kDosDate);
-    put32(out, crc);
-    put32(out, size);
-    put32(out, size);
-    put16(out, static_cast<std::uint32_t>(name.size()));
-    put16(out, 0);  // extra length
-    out += name;
-    out += content;
-
-    put32(central, 0x02014b50u);  // central directory header
-    put16(central, 20);           // version made by: 2.0, MS-DOS attributes
-    put16(central, 10);
-    put16(central, 0);
-    put16(central, 0);
-    put16(central, kDosTime);
-    put16(central, kDosDate);
-    put32(central, crc);
-    put32(central, size);
-    put32(central, size);
-    put16(central, static_cast<std::uint32_t>(name.size()));
-    put16(central, 0);  // extra
-    put16(central, 0);  // comment
-    put16(central, 0);  // disk number
-    put16(central, 0);  // internal attributes
-    put32(central, 0);  // external attributes
-    put32(central, offset);
-    central += name;
+  // An archive without members is its end of central directory record alone (libzip writes
+  // nothing for it).
+  if (entries.empty()) return std::string("PK\x05\x06", 4) + std::string(18, '\0');
+  Buffer buffer;
+  zip_error_t error;
+  zip_error_init(&error);
+  zip_t* archive = zip_open_from_source(buffer.get(), ZIP_TRUNCATE, &error);
+  if (archive == nullptr) {
+    const std::string why = libzipText(&error);
+    zip_error_fini(&error);
+    throw InputError("zip archive: cannot start one (" + why + ")");
   }
-  const auto central_offset = static_cast<std::uint32_t>(out.size());
-  const auto central_size = static_cast<std::uint32_t>(central.size());
-  out += central;
-  put32(out, 0x06054b50u);  // end of central directory
-  put16(out, 0);
-  put16(out, 0);
-  put16(out, static_cast<std::uint32_t>(entries.size()));
-  put16(out, static_cast<std::uint32_t>(entries.size()));
-  put32(out, central_size);
-  put32(out, central_offset);
-  put16(out, 0);  // comment length
-  return out;
+  zip_error_fini(&error);
+  auto fail = [&](const std::string& what) {
+    const std::string why = zip_strerror(archive);
+    zip_discard(archive);
+    throw InputError(what + " (" + why + ")");
+  };
+  for (const auto& [name, content] : entries) {
+    zip_source_t* member = zip_source_buffer(archive, content.data(), content.size(), 0);
+    if (member == nullptr) fail("zip entry " + name + ": cannot add it");
+    const zip_int64_t index = zip_file_add(archive, name.c_str(), member, ZIP_FL_ENC_UTF_8);
+    if (index < 0) {
+      zip_source_free(member);
+      fail("zip entry " + name + ": cannot add it (a name given twice?)");
+    }
+    const auto i = static_cast<zip_uint64_t>(index);
+    if (zip_set_file_compression(archive, i, ZIP_CM_STORE, 0) != 0 ||
+        zip_file_set_dostime(archive, i, kDosTime, kDosDate, 0) != 0)
+      fail("zip entry " + name + ": cannot set its method or time");
+  }
+  if (zip_close(archive) != 0) fail("zip archive: cannot write it");
+  return buffer.bytes();
 }
 
 }  // namespace vantage::io

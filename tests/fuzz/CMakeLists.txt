@@ -14,8 +14,8 @@ set(VANTAGE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=u
 # static libraries the parsers do not use, so the fuzz build compiles only these files. A parser
 # that starts calling another file fails to link here: add that file.
 set(VANTAGE_FUZZ_LIBRARY_SOURCES
-  io/atomic_file.cc io/config_io.cc io/export_common.cc io/flight_area_io.cc io/frame_io.cc
-  io/geodetic.cc io/gltf_reader.cc io/map_io.cc io/mesh_io.cc io/pcd_io.cc io/plan_io.cc
+  io/assimp_reader.cc io/atomic_file.cc io/config_io.cc io/export_common.cc io/flight_area_io.cc
+  io/frame_io.cc io/geodetic.cc io/gltf_reader.cc io/map_io.cc io/mesh_io.cc io/pcd_io.cc io/plan_io.cc
   io/zip_reader.cc io/zip_writer.cc cli/session_protocol.cc
   core/octomap_convert.cc core/rank_one_ci.cc core/voxel_grid.cc)
 list(TRANSFORM VANTAGE_FUZZ_LIBRARY_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
@@ -23,7 +23,7 @@ add_library(vantage_fuzz_parsers STATIC ${VANTAGE_FUZZ_LIBRARY_SOURCES})
 target_link_libraries(vantage_fuzz_parsers
   PUBLIC vantage::flags Eigen3::Eigen vantage::octomap
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json vantage::geographiclib PNG::PNG ZLIB::ZLIB
-          Threads::Threads)
+          assimp::assimp PkgConfig::LIBZIP Threads::Threads)
 target_compile_definitions(vantage_fuzz_parsers PRIVATE VANTAGE_SHARE_DIR="${VANTAGE_SHARE_DIR}")
 target_compile_options(vantage_fuzz_parsers PUBLIC -fsanitize=fuzzer-no-link ${VANTAGE_FUZZ_SANITIZERS})
 target_link_options(vantage_fuzz_parsers INTERFACE -fsanitize=address,undefined)

@@ -11,20 +11,25 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <assimp/scene.h>
 
 #include "core/error.h"
 #include "core/frame.h"
 #include "core/voxel_grid.h"
+#include "io/assimp_reader.h"
 #include "io/atomic_file.h"
 #include "io/config_io.h"
 #include "io/flight_area_io.h"
 #include "io/frame_io.h"
 #include "io/geodetic.h"
+#include "io/gltf_reader.h"
 #include "io/map_io.h"
 #include "io/mesh_io.h"
 #include "io/pcd_io.h"
@@ -127,22 +132,129 @@ inline void runDepthFrame(const std::string& bytes, const std::string& dir) {
 
 // ---------------------------------------------------------------- mesh
 
-// The first byte picks the format, the rest is the file: 'p' PLY, 'o' OBJ, 's' STL, 'g' glTF,
-// 'b' GLB (any other byte: its value modulo 5 in that order). Read placed on the ground.
+// Assimp (STL, COLLADA, FBX, 3DS, Draco glTF) is third-party: fuzzed, it leaks within seconds
+// (docs/fuzzing.md). The mesh target therefore runs Vantage's code only: its readers (PLY, OBJ,
+// glTF) and what it does with a scene Assimp returns (detail::meshFromAssimpScene), on scenes
+// made from the input by assimpScene() below.
+
+// Reads the input's bytes in order; zeros past its end.
+class ByteStream {
+ public:
+  explicit ByteStream(const std::string& b, std::size_t at = 0) : b_(b), at_(at) {}
+  unsigned u8() { return at_ < b_.size() ? static_cast<unsigned char>(b_[at_++]) : 0u; }
+  float f32() {
+    unsigned char c[4];
+    for (unsigned char& x : c) x = static_cast<unsigned char>(u8());
+    float f;
+    std::memcpy(&f, c, 4);
+    return f;
+  }
+
+ private:
+  const std::string& b_;
+  std::size_t at_;
+};
+
+// A scene as Assimp's importers return one, from `bytes` from byte 1 on: the FBX settings
+// (UpAxis ... UnitScaleFactor, each int32 or float) when byte 1 is odd; up to 3 meshes of up to
+// 15 vertices (float x y z) and 15 faces of 0-4 indices (any value); a tree of 1-8 nodes, each
+// under an earlier one, with a matrix or none and up to 2 mesh numbers (any value).
+inline std::unique_ptr<aiScene> assimpScene(const std::string& bytes) {
+  ByteStream in(bytes, 2);
+  auto scene = std::make_unique<aiScene>();
+  if (static_cast<unsigned char>(bytes.size() > 1 ? bytes[1] : 0) & 1u) {
+    static const char* const kKeys[] = {"UpAxis",        "UpAxisSign", "FrontAxis",      "FrontAxisSign",
+                                        "CoordAxis", "CoordAxisSign", "UnitScaleFactor"};
+    scene->mMetaData = aiMetadata::Alloc(7);
+    for (unsigned k = 0; k < 7; ++k) {
+      if (in.u8() & 1u)
+        scene->mMetaData->Set(k, kKeys[k], in.f32());
+      else
+        scene->mMetaData->Set(k, kKeys[k], static_cast<std::int32_t>(static_cast<signed char>(in.u8())));
+    }
+  }
+  scene->mNumMeshes = in.u8() % 4;
+  scene->mMeshes = new aiMesh*[scene->mNumMeshes];
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    aiMesh* mesh = scene->mMeshes[m] = new aiMesh;
+    mesh->mNumVertices = in.u8() % 16;
+    mesh->mVertices = new aiVector3D[mesh->mNumVertices];
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const float x = in.f32(), y = in.f32(), z = in.f32();
+      mesh->mVertices[v] = aiVector3D(x, y, z);
+    }
+    mesh->mNumFaces = in.u8() % 16;
+    mesh->mFaces = new aiFace[mesh->mNumFaces];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      aiFace& face = mesh->mFaces[f];
+      face.mNumIndices = in.u8() % 5;
+      face.mIndices = new unsigned[face.mNumIndices];
+      for (unsigned j = 0; j < face.mNumIndices; ++j) face.mIndices[j] = in.u8();
+    }
+  }
+  const unsigned n = 1 + in.u8() % 8;
+  std::vector<aiNode*> nodes;
+  std::vector<std::vector<aiNode*>> children(n);
+  for (unsigned k = 0; k < n; ++k) {
+    aiNode* node = new aiNode;
+    if (k > 0) children[in.u8() % k].push_back(node);
+    if (in.u8() & 1u)
+      for (unsigned r = 0; r < 4; ++r)
+        for (unsigned c = 0; c < 4; ++c) node->mTransformation[r][c] = in.f32();
+    node->mNumMeshes = in.u8() % 3;
+    node->mMeshes = new unsigned[node->mNumMeshes];
+    for (unsigned j = 0; j < node->mNumMeshes; ++j) node->mMeshes[j] = in.u8();
+    nodes.push_back(node);
+  }
+  for (unsigned k = 0; k < n; ++k) {
+    nodes[k]->mNumChildren = static_cast<unsigned>(children[k].size());
+    nodes[k]->mChildren = new aiNode*[children[k].size()];
+    for (std::size_t j = 0; j < children[k].size(); ++j) {
+      nodes[k]->mChildren[j] = children[k][j];
+      children[k][j]->mParent = nodes[k];
+    }
+  }
+  scene->mRootNode = nodes[0];
+  return scene;
+}
+
+inline void checkMesh(const std::vector<Eigen::Vector3i>& triangles, std::size_t vertices, const char* who) {
+  for (const Eigen::Vector3i& t : triangles)
+    for (int j = 0; j < 3; ++j)
+      if (t[j] < 0 || static_cast<std::size_t>(t[j]) >= vertices)
+        harnessBug(std::string(who) + " returned a triangle with a vertex index out of range");
+}
+
+// The first byte picks what reads the rest: 'p' PLY, 'o' OBJ (readMesh, placed on the ground),
+// 'g' glTF, 'b' GLB (detail::readGltf; one that needs Draco stops before Assimp), 'a' a scene as Assimp returns one
+// (assimpScene; the next byte modulo 5 picks the format whose frame it is read in: STL,
+// COLLADA, 3DS, FBX, glTF). Any other byte: its value modulo 5 in that order.
 inline void runMesh(const std::string& bytes, const std::string& dir) {
   if (bytes.empty()) return;
-  static const char* const kExtensions[] = {".ply", ".obj", ".stl", ".gltf", ".glb"};
-  const std::string kLetters = "posgb";
+  static const char* const kExtensions[] = {".ply", ".obj", ".gltf", ".glb"};
+  const std::string kLetters = "pogba";
   std::size_t format = kLetters.find(bytes[0]);
   if (format == std::string::npos) format = static_cast<unsigned char>(bytes[0]) % 5;
+  if (format == 4) {
+    const std::unique_ptr<aiScene> scene = assimpScene(bytes);
+    const auto frame =
+        static_cast<io::detail::AssimpFormat>(bytes.size() > 1 ? static_cast<unsigned char>(bytes[1]) % 5 : 0);
+    const io::detail::RawMesh mesh = io::detail::meshFromAssimpScene(*scene, dir + "/m.scene", frame);
+    checkMesh(mesh.triangles, mesh.vertices.size(), "meshFromAssimpScene");
+    for (const Eigen::Vector3d& v : mesh.vertices)
+      if (!v.allFinite()) harnessBug("meshFromAssimpScene returned a non-finite vertex");
+    return;
+  }
   const std::string path = writeScratch(dir + "/m" + kExtensions[format], bytes.substr(1));
+  if (format >= 2) {  // glTF by Vantage's reader alone: one that needs Draco stops before Assimp
+    if (const std::optional<io::detail::RawMesh> mesh = io::detail::readGltf(path))
+      checkMesh(mesh->triangles, mesh->vertices.size(), "readGltf");
+    return;
+  }
   io::MeshPlacement placement;
   placement.on_ground = true;
   const TriangleMesh mesh = io::readMesh(path, placement);
-  for (const Eigen::Vector3i& t : mesh.triangles)
-    for (int j = 0; j < 3; ++j)
-      if (t[j] < 0 || static_cast<std::size_t>(t[j]) >= mesh.vertices_m.size())
-        harnessBug("readMesh returned a triangle with a vertex index out of range");
+  checkMesh(mesh.triangles, mesh.vertices_m.size(), "readMesh");
 }
 
 // ---------------------------------------------------------------- point_cloud

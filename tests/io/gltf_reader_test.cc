@@ -150,11 +150,37 @@ TEST_F(GltfReader, MeshPlacementAppliesAfterTheTurnToZUp) {
   EXPECT_EQ(moved, Eigen::Vector3d(-2.5, -3.0, 0.0));
 }
 
+TEST_F(GltfReader, DracoGoesThroughAssimp) {
+  // glTF Transform's draco quantises positions to 14 bits over the 12 m extent: steps of
+  // 12 / 16383 m = 0.73 mm, so within 0.4 mm of the OBJ.
+  const TriangleMesh m = readMesh(kGltf + "/three_boxes_draco.glb");
+  EXPECT_EQ(m.triangles.size(), 36u);
+  expectSameSurface(m, readMesh(kGltf + "/three_boxes.obj"), 1e-3);
+  EXPECT_LT(m.boundsMin().cwiseAbs().maxCoeff(), 1e-3f);
+  EXPECT_LT((m.boundsMax() - Eigen::Vector3f(10, 12, 9)).cwiseAbs().maxCoeff(), 1e-3f);
+  // Assimp misreads quantized positions and ignores instancing: Draco with either is refused.
+  std::string glb = readFile(kGltf + "/three_boxes_draco.glb");
+  const std::string used = "\"extensionsUsed\":[\"KHR_draco_mesh_compression\"]";
+  const auto at = glb.find(used);
+  ASSERT_NE(at, std::string::npos);
+  std::string instanced = "\"extensionsUsed\":[\"EXT_mesh_gpu_instancing\"]";
+  instanced.resize(used.size(), ' ');  // the JSON chunk keeps its length
+  glb.replace(at, used.size(), instanced);
+  const std::string both = write("both.glb", glb);
+  EXPECT_EQ(errorOf(both),
+            both + ": extensionsUsed: the file uses KHR_draco_mesh_compression with EXT_mesh_gpu_instancing: "
+                   "Vantage reads Draco through Assimp, which misreads EXT_mesh_gpu_instancing (write the "
+                   "file without Draco, e.g. gltf-transform copy)");
+}
+
 TEST_F(GltfReader, CompressedAndMalformedFilesAreNamed) {
-  const std::string draco = kGltf + "/three_boxes_draco.glb";
-  EXPECT_EQ(errorOf(draco),
-            draco +
-                ": extensionsRequired: the file needs KHR_draco_mesh_compression, which Vantage "
+  std::string compressed = readFile(kGltf + "/three_boxes_embedded.gltf");
+  compressed.replace(compressed.find("\"asset\""), 7,
+                     "\"extensionsRequired\": [\"EXT_meshopt_compression\"], \"asset\"");
+  const std::string meshopt = write("meshopt.gltf", compressed);
+  EXPECT_EQ(errorOf(meshopt),
+            meshopt +
+                ": extensionsRequired: the file needs EXT_meshopt_compression, which Vantage "
                 "does not read (write the file uncompressed, e.g. gltf-transform copy)");
 
   const std::string glb = readFile(kGltf + "/three_boxes.glb");

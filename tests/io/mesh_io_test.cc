@@ -220,9 +220,9 @@ TEST_F(MeshIoTest, IndicesOutOfRangeAreRejected) {
 
 TEST_F(MeshIoTest, UnknownFormatIsRejected) {
   const std::string p = write("scene.xyz", "0 0 0\n");
-  EXPECT_EQ(errorOf(p), p + ": unknown mesh format \".xyz\" (supported: .ply, .obj, .stl, .gltf, .glb)");
+  EXPECT_EQ(errorOf(p), p + ": unknown mesh format \".xyz\" (supported: .ply, .obj, .gltf, .glb, .stl, .dae, .fbx, .3ds)");
   const std::string q = write("noext", "0 0 0\n");
-  EXPECT_EQ(errorOf(q), q + ": unknown mesh format \"\" (supported: .ply, .obj, .stl, .gltf, .glb)");
+  EXPECT_EQ(errorOf(q), q + ": unknown mesh format \"\" (supported: .ply, .obj, .gltf, .glb, .stl, .dae, .fbx, .3ds)");
   const std::string r = write("ply_but_not.ply", "solid x\n");
   EXPECT_EQ(errorOf(r), r + ": not a PLY file (the first line is not \"ply\")");
   const std::string f = write("format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n");
@@ -246,7 +246,9 @@ TEST_F(MeshIoTest, TruncatedFilesAreRejected) {
   const std::string t = write("tiny.stl", "abc");
   EXPECT_EQ(errorOf(t), t + ": truncated binary STL: 3 bytes, shorter than the 84-byte header");
   const std::string as = write("cut_ascii.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0");
-  EXPECT_EQ(errorOf(as), as + ": truncated ascii STL: the file ends inside a vertex");
+  // Ascii STL goes to Assimp, whose reason names the missing number.
+  EXPECT_EQ(errorOf(as), as + ": cannot read it as STL (Assimp: Cannot parse string \"\" as a real number: does "
+                              "not start with digit or decimal point followed by digit.)");
 }
 
 TEST_F(MeshIoTest, MissingFileIsNamed) {
