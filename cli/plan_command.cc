@@ -181,11 +181,11 @@ Command addPlanCommand(CLI::App& app) {
       "(latitude_deg, longitude_deg, altitude_amsl_m), the start point's WGS84 position");
   sub->add_option(
       "--prior", flags->prior,
-      "what is known of the structure: a mesh (PLY/OBJ/STL/glTF or a bundled scene name), an "
+      "what is known of the structure: a mesh (PLY/OBJ/STL/glTF/COLLADA/FBX/3DS or a bundled scene name), an "
       "OctoMap .bt/.ot, or a saved Vantage map (.ot + .vmap). Without a box in the mission "
       "file the box is the prior's extents + 2 m on every side and above");
   sub->add_option("--mesh-up", flags->mesh.up,
-                  "up axis of a mesh prior: z, or y (most OBJ exports; glTF is read z up); the prior is in the "
+                  "up axis of a mesh prior: z, or y (most OBJ exports; glTF, COLLADA and FBX are read z up); the prior is in the "
                   "mission's frame (ENU metres, the home point at mission.start_m) and is never moved, "
                   "unless georeferenced (--prior-utm)")
       ->capture_default_str();

@@ -33,9 +33,9 @@ std::vector<double> parseNumbers(const std::string& text, const std::string& fla
 }
 
 void addMeshFlags(CLI::App* sub, MeshFlags& f) {
-  sub->add_option("--mesh-up", f.up, "Up axis of a mesh file: z, or y (most OBJ exports); "
-                                     "y turns the mesh +90 deg about x (glTF is y up by its "
-                                     "specification and read as such: leave z)")
+  sub->add_option("--mesh-up", f.up, "Up axis of a PLY, OBJ or STL file: z, or y (most OBJ exports); "
+                                     "y turns the mesh +90 deg about x (glTF, COLLADA and FBX "
+                                     "state theirs and are read z up: leave z)")
       ->capture_default_str();
   sub->add_option("--mesh-scale", f.scale, "Metres per unit of a mesh file (0.01 for cm, 0.001 for mm)")
       ->capture_default_str();
@@ -105,7 +105,7 @@ void writeSceneJson(const io::Scene& s, const std::string& path) {
 }
 
 void addSimFlags(CLI::App* sub, SimArgs& a, bool with_method_and_start) {
-  sub->add_option("--scene", a.scene, "Bundled scene name (see 'vantage scenes') or a PLY/OBJ/STL/glTF mesh file")
+  sub->add_option("--scene", a.scene, "Bundled scene name (see 'vantage scenes') or a PLY/OBJ/STL/glTF/COLLADA/FBX/3DS mesh file")
       ->required();
   addMeshFlags(sub, a.mesh);
   sub->add_option("--config", a.config_file, "Mission file (YAML); flags below override it");
