@@ -18,7 +18,10 @@ double physicalMemoryBytes() {
 
 VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options, GridAlignment alignment)
     : box_(box), options_(options), voxel_size_m_(options.voxel_size_m), origin_(box.min_m),
-      alignment_(alignment) {
+      alignment_(alignment != GridAlignment::FromOptions ? alignment
+                 : options.octomap_lattice                ? GridAlignment::OctoMapLattice
+                                                          : GridAlignment::BoxCorner) {
+  options_.octomap_lattice = alignment_ == GridAlignment::OctoMapLattice;
   if (!box.min_m.allFinite() || !box.max_m.allFinite())
     throw InputError("map box must be finite, got " + formatValue(box.min_m) + " .. " +
                      formatValue(box.max_m));
@@ -31,7 +34,7 @@ VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options, GridAlignment al
                        ": it must be at least one voxel (" + formatValue(voxel_size_m_) + " m)");
     }
   }
-  if (alignment == GridAlignment::OctoMapLattice)
+  if (alignment_ == GridAlignment::OctoMapLattice)
     for (int a = 0; a < 3; ++a) {
       // A corner within rounding of a lattice plane (0.1 m voxels, -14.3 m) stays as given.
       const double q = box.min_m[a] / voxel_size_m_;

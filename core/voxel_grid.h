@@ -40,6 +40,10 @@ struct MapOptions {
   // end. false: OctoMap's rule, every voxel on a ray is a miss.
   bool protect_surface = true;
   double grazing_angle_deg = 10.0;
+  // The grid's corner on OctoMap's lattice (docs/model.md, decision 22; the saved .ot then shows
+  // each voxel where the planner has it); false: at the box minimum itself (MODEL 2 as first
+  // built: the .ot is shifted by up to s/2 per axis).
+  bool octomap_lattice = true;
 
   // sqrt(3) s / sin(grazing angle): beyond it a ray at that angle to a plane is more than a
   // voxel diagonal away from it.
@@ -79,6 +83,9 @@ struct MapOptions {
       "(docs/model.md 19); false: OctoMap's rule");
     v("grazing_angle_deg", grazing_angle_deg,
       "with protect_surface: rays meeting a surface at this angle or steeper do not carve it");
+    v("octomap_lattice", octomap_lattice,
+      "the grid's corner on OctoMap's lattice (the box minimum rounded down to a multiple of "
+      "voxel_size_m), so that map.ot shows each voxel in place; false: at the box minimum");
   }
 };
 
@@ -96,14 +103,15 @@ double physicalMemoryBytes();
 // OctoMap leaf at the same resolution (OctoMap's leaves are centred at (n + 1/2) s): the saved .ot
 // shows the map where the planner has it. BoxCorner: the corner is the box minimum itself (maps
 // of format 1 and 2 were built so and load so; their .ot is shifted by up to s/2 per axis).
-enum class GridAlignment { OctoMapLattice, BoxCorner };
+// FromOptions: MapOptions::octomap_lattice decides.
+enum class GridAlignment { FromOptions, OctoMapLattice, BoxCorner };
 
 class VoxelGrid {
  public:
   // Throws InputError when the box is not finite, inverted, or smaller than one voxel on an axis,
   // or when its voxels at kPlannerBytesPerVoxel would need more than physicalMemoryBytes().
   VoxelGrid(const Box& box, const MapOptions& options,
-            GridAlignment alignment = GridAlignment::OctoMapLattice);
+            GridAlignment alignment = GridAlignment::FromOptions);
 
   const Box& box() const { return box_; }
   const MapOptions& options() const { return options_; }
@@ -116,7 +124,7 @@ class VoxelGrid {
   // World position of the grid's minimum corner: the box minimum, rounded down to the OctoMap
   // lattice unless built with GridAlignment::BoxCorner. The grid covers the box.
   const Eigen::Vector3d& origin() const { return origin_; }
-  GridAlignment alignment() const { return alignment_; }
+  GridAlignment alignment() const { return alignment_; }  // never FromOptions
 
   std::int64_t index(int ix, int iy, int iz) const {
     return ix + static_cast<std::int64_t>(nx_) * (iy + static_cast<std::int64_t>(ny_) * iz);

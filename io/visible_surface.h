@@ -19,7 +19,7 @@ namespace vantage::io {
 // passes through (groundTruthSurfaceVoxels) and the ground layer occupied, every other voxel free.
 // InputError for a box the grid cannot hold (VoxelGrid).
 VoxelGrid groundTruthMap(const TriangleMesh& mesh, const Box& box, const MapOptions& map_options,
-                         GridAlignment alignment = GridAlignment::OctoMapLattice);
+                         GridAlignment alignment = GridAlignment::FromOptions);
 
 struct VisibleSurfaceOptions {
   double spacing_m = 1.0;  // mean spacing of the viewpoint samples on the usable hull shell

@@ -192,6 +192,16 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
   EXPECT_EQ(leaves, known);
   EXPECT_TRUE(loadMap(stem) == g);
+  // map.octomap_lattice: false keeps the grid at the box corner (and saves it as version 2).
+  MapOptions corner;
+  corner.octomap_lattice = false;
+  VoxelGrid c(box, corner);
+  EXPECT_EQ(c.alignment(), GridAlignment::BoxCorner);
+  EXPECT_EQ(c.origin(), box.min_m);
+  EXPECT_EQ(c.dims(), Eigen::Vector3i(19, 14, 9));  // ceil(9.429 / 0.5), ceil(6.765 / 0.5), ceil(4.26 / 0.5)
+  saveMap(c, stem);
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 2);
+  EXPECT_TRUE(loadMap(stem) == c);
 }
 
 TEST_F(MapIoTest, ReadsAVersion1Map) {
