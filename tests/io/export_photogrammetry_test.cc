@@ -9,6 +9,7 @@
 #include "core/camera.h"
 #include "core/error.h"
 #include "export_test_plan.h"
+#include "input_error_test.h"
 #include "io/export_all.h"
 #include "mission/timeline.h"
 
@@ -359,28 +360,16 @@ TEST(Photogrammetry, TimelinePlansCarryTheAxisAndTheHover) {
 TEST(Photogrammetry, BadPlansAreErrors) {
   mission::MissionPlan plan = legPlan();
   plan.camera_axis_xy_m = Eigen::Vector2d::Constant(std::nan(""));
-  try {
-    cameraShots(plan);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_STREQ(
-        e.what(),
-        "mission plan: camera_axis_xy_m is unknown (a plan.json written before 2026-12-17): "
-        "the frames along the legs (leg_frame_rate_hz = 2) need the axis the camera faces");
-  }
+  EXPECT_EQ(test_support::inputErrorOf([&] { cameraShots(plan); }),
+            "mission plan: camera_axis_xy_m is unknown (a plan.json written before 2026-12-17): "
+            "the frames along the legs (leg_frame_rate_hz = 2) need the axis the camera faces");
   plan.leg_frame_rate_hz = 0;  // photos only: no axis needed, ETAs need not be in order
   plan.waypoints[2].eta_s = 17.0;
   EXPECT_EQ(cameraShots(plan).size(), 1u);
   plan.leg_frame_rate_hz = 2;
   plan.camera_axis_xy_m = Eigen::Vector2d(0, 0);
-  try {
-    cameraShots(plan);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_STREQ(
-        e.what(),
-        "mission plan: waypoint 2 has eta_s = 17, before waypoint 1's 18: ETAs must not decrease");
-  }
+  EXPECT_EQ(test_support::inputErrorOf([&] { cameraShots(plan); }),
+            "mission plan: waypoint 2 has eta_s = 17, before waypoint 1's 18: ETAs must not decrease");
   plan = legPlan();
   plan.leg_frame_rate_hz = 1000;
   plan.waypoints.back().eta_s = 2000;

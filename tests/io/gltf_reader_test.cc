@@ -192,11 +192,7 @@ TEST_F(GltfReader, CompressedAndMalformedFilesAreNamed) {
 
   const std::string text = readFile(kGltf + "/three_boxes_embedded.gltf");
   auto edited = [&](const std::string& name, const std::string& from, const std::string& to) {
-    std::string s = text;
-    const auto at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    s.replace(at, from.size(), to);
-    return write(name, s);
+    return writeEdited(name, text, from, to);
   };
   const std::string v1 = edited("v1.gltf", "\"version\": \"2.0\"", "\"version\": \"1.0\"");
   EXPECT_EQ(errorOf(v1), v1 + ": asset.version: \"1.0\": only glTF 2.0 is read");

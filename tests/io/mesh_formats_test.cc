@@ -194,11 +194,7 @@ TEST_F(MeshFormats, BinaryFbxReadsLikeTheAsciiOne) {
 TEST_F(MeshFormats, FbxAxisSystemMustBeThreeAxes) {
   const std::string text = readFile(kMeshes + "/box_inch_z_up.fbx");
   auto edited = [&](const std::string& name, const std::string& from, const std::string& to) {
-    std::string s = text;
-    const auto at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    s.replace(at, from.size(), to);
-    return write(name, s);
+    return writeEdited(name, text, from, to);
   };
   const std::string same = edited("same.fbx", "\"UpAxis\", \"int\", \"Integer\", \"\", 2", "\"UpAxis\", \"int\", \"Integer\", \"\", 0");
   EXPECT_EQ(errorOf(same), same + ": FBX GlobalSettings: UpAxis 0, FrontAxis 1 and CoordAxis 0: must be three different axes");

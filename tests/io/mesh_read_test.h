@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "core/error.h"
 #include "io/mesh_io.h"
 #include "input_error_test.h"
@@ -16,6 +18,14 @@ class MeshReadTest : public TempDirTest {
   // readMesh's InputError message for `path`, or "no error".
   static std::string errorOf(const std::string& path) {
     return inputErrorOf([&] { io::readMesh(path); });
+  }
+  // Writes `text` with its first `from` replaced by `to` as `name`; a failure when `from` is absent.
+  std::string writeEdited(const std::string& name, std::string text, const std::string& from,
+                          const std::string& to) const {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return write(name, text);
   }
 };
 
