@@ -38,29 +38,7 @@ std::string vec3Text(const Eigen::Vector3d& v) { return formatValue(v); }
 
 }  // namespace
 
-void checkMission(const MissionSetup& s) {
-  const mission::MissionOptions& m = s.config.mission;
-  if (!(m.box.max_m.z() > 0.0))
-    throw ConfigError(
-        "mission.box_max_m",
-        "mission.box_max_m = " + vec3Text(m.box.max_m) +
-            ": the box is below ground (its top must be above z = 0, the home's height)");
-  const double minimum_s = 2.0 * m.min_altitude_m / m.cruise_speed_mps + m.reserve_s;
-  if (m.time_limit_s < minimum_s)
-    throw ConfigError("mission.time_limit_s",
-                      "mission.time_limit_s = " + formatValue(m.time_limit_s) +
-                          ": shorter than take-off and landing (2 * mission.min_altitude_m / "
-                          "mission.cruise_speed_mps + mission.reserve_s = " +
-                          formatValue(minimum_s) + " s)");
-  if (s.polygon_m.size() >= 3) {
-    FlightArea area;
-    area.polygon_m = s.polygon_m;
-    if (!area.containsXY(m.start_m.head<2>()))
-      throw ConfigError("mission.start_m",
-                        "mission.start_m = " + vec3Text(m.start_m) +
-                            ": the home (start) point is outside the flight area polygon");
-  }
-}
+void checkMission(const MissionSetup& s) { mission::checkSite(s.config.mission, s.polygon_m); }
 
 MissionSetup loadMission(const std::string& path, const std::optional<Box>& prior_box,
                          const std::string& geo_use, bool survey) {

@@ -6,6 +6,7 @@
 
 #include "core/check.h"
 #include "core/error.h"
+#include "core/flight_area.h"
 
 namespace vantage::mission {
 
@@ -52,6 +53,27 @@ Box structureBoxFromArea(const std::vector<Eigen::Vector2d>& polygon_m, const Ei
                             "mission.box_max_m");
   }
   return Box{Eigen::Vector3d(lo.x(), lo.y(), area.min_height_m), Eigen::Vector3d(hi.x(), hi.y(), area.max_height_m)};
+}
+
+void checkSite(const MissionOptions& m, const std::vector<Eigen::Vector2d>& polygon_m) {
+  if (!(m.box.max_m.z() > 0.0))
+    throw ConfigError(
+        "mission.box_max_m",
+        "mission.box_max_m = " + formatValue(m.box.max_m) +
+            ": the box is below ground (its top must be above z = 0, the home's height)");
+  const double minimum_s = 2.0 * m.min_altitude_m / m.cruise_speed_mps + m.reserve_s;
+  if (m.time_limit_s < minimum_s)
+    throw ConfigError("mission.time_limit_s",
+                      "mission.time_limit_s = " + formatValue(m.time_limit_s) +
+                          ": shorter than take-off and landing (2 * mission.min_altitude_m / "
+                          "mission.cruise_speed_mps + mission.reserve_s = " +
+                          formatValue(minimum_s) + " s)");
+  FlightArea area;
+  area.polygon_m = polygon_m;
+  if (!area.containsXY(m.start_m.head<2>()))
+    throw ConfigError("mission.start_m",
+                      "mission.start_m = " + formatValue(m.start_m) +
+                          ": the home (start) point is outside the flight area polygon");
 }
 
 void checkStartOutsideBox(const MissionOptions& mo) {

@@ -27,6 +27,11 @@ Box structureBoxFromArea(const std::vector<Eigen::Vector2d>& polygon_m, const Ei
 // The clearance structureBoxFromArea keeps: hull.offset_m + candidates.clearance_m + 1 m.
 double areaInsetM(const Config& config);
 
+// The operator checks of a site: ConfigError for a box below ground (box_max_m z <= 0), a time
+// limit shorter than take-off and landing (2 * min_altitude_m / cruise_speed_mps + reserve_s),
+// a start (home) outside the flight area `polygon_m` (fewer than 3 points: none).
+void checkSite(const MissionOptions& mission, const std::vector<Eigen::Vector2d>& polygon_m);
+
 // ConfigError (mission.start_m) when the start lies under the box: before the flight the box is
 // all unknown, so no take-off is possible there (the survey of `plan`, mission/survey.h).
 void checkStartOutsideBox(const MissionOptions& mission);
