@@ -38,15 +38,7 @@ mission::MissionPlan twoViewPlan() {
   mission::MissionPlan plan = test::squarePlan();
   plan.waypoints.clear();
   auto add = [&](mission::WaypointKind kind, Eigen::Vector3d p, double yaw, double pitch) {
-    mission::Waypoint w;
-    w.kind = kind;
-    w.position_m = p;
-    w.yaw_rad = yaw;
-    w.gimbal_pitch_rad = pitch;
-    w.trigger_camera = kind == mission::WaypointKind::View;
-    if (!plan.waypoints.empty())
-      w.eta_s = plan.waypoints.back().eta_s + (p - plan.waypoints.back().position_m).norm() / 2.0;
-    plan.waypoints.push_back(w);
+    test::addWaypoint(plan, kind, p, yaw, pitch);
   };
   add(mission::WaypointKind::Takeoff, {0, -23, 20}, 0.0, 0.0);
   add(mission::WaypointKind::View, {5, -10, 20}, kPi / 2, degToRad(30));          // north, 30 down

@@ -19,6 +19,27 @@
 
 namespace vantage::io::test {
 
+// Appends a waypoint flown straight from the last one at cruise speed (no hover): its distance,
+// ETA, straight-line time home, margin and after_critical flag; views trigger the camera.
+inline void addWaypoint(mission::MissionPlan& plan, mission::WaypointKind kind, const Eigen::Vector3d& p,
+                        double yaw, double pitch) {
+  mission::Waypoint w;
+  w.kind = kind;
+  w.position_m = p;
+  w.yaw_rad = yaw;
+  w.gimbal_pitch_rad = pitch;
+  const double d = plan.waypoints.empty()
+                       ? 0.0
+                       : plan.waypoints.back().distance_m + (p - plan.waypoints.back().position_m).norm();
+  w.distance_m = d;
+  w.eta_s = d / plan.cruise_speed_mps;
+  w.time_home_s = (p - plan.start_m).norm() / plan.cruise_speed_mps;
+  w.margin_s = plan.time_limit_s - (w.eta_s + w.time_home_s);
+  w.after_critical = w.eta_s >= plan.t_critical_s;
+  w.trigger_camera = kind == mission::WaypointKind::View;
+  plan.waypoints.push_back(w);
+}
+
 inline mission::MissionPlan squarePlan() {
   mission::MissionPlan plan;
   plan.home.latitude_deg = 50.7260;
@@ -34,22 +55,7 @@ inline mission::MissionPlan squarePlan() {
     plan.geofence_m.push_back(home + c);
 
   auto add = [&](mission::WaypointKind kind, Eigen::Vector3d p, double yaw, double pitch) {
-    mission::Waypoint w;
-    w.kind = kind;
-    w.position_m = p;
-    w.yaw_rad = yaw;
-    w.gimbal_pitch_rad = pitch;
-    const double d = plan.waypoints.empty()
-                         ? 0.0
-                         : plan.waypoints.back().distance_m +
-                               (p - plan.waypoints.back().position_m).norm();
-    w.distance_m = d;
-    w.eta_s = d / plan.cruise_speed_mps;
-    w.time_home_s = (p - plan.start_m).norm() / plan.cruise_speed_mps;
-    w.margin_s = plan.time_limit_s - (w.eta_s + w.time_home_s);
-    w.after_critical = w.eta_s >= plan.t_critical_s;
-    w.trigger_camera = kind == mission::WaypointKind::View;
-    plan.waypoints.push_back(w);
+    addWaypoint(plan, kind, p, yaw, pitch);
   };
   add(mission::WaypointKind::Takeoff, plan.start_m + Eigen::Vector3d(0, 0, 20), M_PI / 2, 0.0);
   const double pitch = 30.0 * M_PI / 180.0;
