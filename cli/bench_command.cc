@@ -159,18 +159,47 @@ Command addBenchCommand(CLI::App& app) {
               c.mission.time_limit_s = mission::MissionOptions::kMaxTimeS;  // no limit: the longest allowed
               c.camera.render_image_size_px = 128;
               c.camera.frame_rate_hz = 4;
+              c.gain.evaluation = "checked";  // each decision also exhaustive, timed apart
               const std::string dir = "/tmp/vantage-bench-" + std::to_string(::getpid());
               const SimulationOutcome o = runSimulation(c, s, dir, 0, false);
-              std::vector<double> d, frames;
+              std::vector<double> d, frames, setup, hull, scoring, paths, gains, ranking, exhaustive, gaps;
+              int compared = 0, same = 0, rechecked = 0;
               for (const auto& v : o.result.views) {
                 d.push_back(v.decision_wall_s * 1e3);
                 frames.push_back(v.predicted_frames);
+                setup.push_back(v.timing.setup_s * 1e3);
+                hull.push_back(v.timing.hull_s * 1e3);
+                scoring.push_back(v.timing.score_s * 1e3);
+                paths.push_back(v.timing.paths_cpu_s * 1e3);
+                gains.push_back(v.timing.gain_cpu_s * 1e3);
+                ranking.push_back(v.timing.rank_s * 1e3);
+                rechecked += v.timing.rechecked;
+                // The exhaustive decision: the same setup and hull, the exhaustive scoring.
+                exhaustive.push_back((v.decision_wall_s - v.timing.score_s + v.timing.exhaustive_score_s) * 1e3);
+                if (v.timing.exhaustive_compared) {
+                  ++compared;
+                  same += v.timing.exhaustive_same_choice ? 1 : 0;
+                  gaps.push_back(v.timing.exhaustive_utility_gap);
+                }
               }
               if (!d.empty()) {  // the one definition of summary.json and simulate's summary
                 out["decision_ms_median"] = io::percentile(d, 50.0);
                 out["decision_ms_p90"] = io::percentile(d, 90.0);
                 out["decisions"] = d.size();
                 out["decision_frames_median"] = io::percentile(frames, 50.0);  // predicted frames scored
+                // gain.evaluation screened against exhaustive on the same candidates.
+                out["decision_ms_median_exhaustive"] = io::percentile(exhaustive, 50.0);
+                out["decision_same_choice_frac"] = compared > 0 ? static_cast<double>(same) / compared : 0.0;
+                out["decision_utility_gap_max"] = gaps.empty() ? 0.0 : *std::max_element(gaps.begin(), gaps.end());
+                out["decision_rechecked_mean"] = static_cast<double>(rechecked) / static_cast<double>(d.size());
+                // Where a decision's time goes (medians; the scoring's paths and gains in CPU ms
+                // summed over the threads).
+                out["decision_setup_ms_median"] = io::percentile(setup, 50.0);
+                out["decision_hull_ms_median"] = io::percentile(hull, 50.0);
+                out["decision_scoring_ms_median"] = io::percentile(scoring, 50.0);
+                out["decision_paths_cpu_ms_median"] = io::percentile(paths, 50.0);
+                out["decision_gain_cpu_ms_median"] = io::percentile(gains, 50.0);
+                out["decision_rank_ms_median"] = io::percentile(ranking, 50.0);
               }
               std::error_code ec;
               std::filesystem::remove_all(dir, ec);

@@ -264,9 +264,15 @@ template <class Policy>
 class DenseGainModel final : public GainModel {
  public:
   DenseGainModel(const char* name, bool baseline, Policy policy, std::vector<Eigen::Vector3d> rays,
-                 double r_max, bool distinct_voxels)
+                 double r_max, bool distinct_voxels, int screen_stride)
       : name_(name), baseline_(baseline), policy_(policy), rays_(std::move(rays)), r_max_(r_max),
-        distinct_voxels_(distinct_voxels) {}
+        distinct_voxels_(distinct_voxels) {
+    const int r = static_cast<int>(std::lround(std::sqrt(static_cast<double>(rays_.size()))));
+    const int stride = std::min(screen_stride, r);
+    for (int row = stride / 2; row < r; row += stride)
+      for (int col = stride / 2; col < r; col += stride)
+        screen_rays_.push_back(rays_[static_cast<std::size_t>(row * r + col)]);
+  }
   const char* name() const override { return name_; }
   bool isBaseline() const override { return baseline_; }
   double frameGain(const VoxelGrid& grid, const Pose& view, GainScratch& scratch) const override {
@@ -274,12 +280,10 @@ class DenseGainModel final : public GainModel {
   }
   double expectedGain(const VoxelGrid& grid, const std::vector<Pose>& views,
                       GainScratch& scratch) const override {
-    // GainOptions::path_gain: distinct_voxels keeps the visited bits over the views, so that a
-    // voxel counts once per path, in the first view whose rays reach it.
-    double sum = 0;
-    if (distinct_voxels_) scratch.beginFrame(grid.size());
-    for (const auto& v : views) sum += denseFrameGain(grid, policy_, rays_, r_max_, v, scratch, !distinct_voxels_);
-    return sum;
+    return pathGain(grid, views, rays_, scratch);
+  }
+  double screenGain(const VoxelGrid& grid, const std::vector<Pose>& views, GainScratch& scratch) const override {
+    return pathGain(grid, views, screen_rays_, scratch);
   }
 
  private:
@@ -289,6 +293,17 @@ class DenseGainModel final : public GainModel {
   std::vector<Eigen::Vector3d> rays_;
   double r_max_;
   bool distinct_voxels_;
+  std::vector<Eigen::Vector3d> screen_rays_;
+
+  double pathGain(const VoxelGrid& grid, const std::vector<Pose>& views,
+                  const std::vector<Eigen::Vector3d>& rays, GainScratch& scratch) const {
+    // GainOptions::path_gain: distinct_voxels keeps the visited bits over the views, so that a
+    // voxel counts once per path, in the first view whose rays reach it.
+    double sum = 0;
+    if (distinct_voxels_) scratch.beginFrame(grid.size());
+    for (const auto& v : views) sum += denseFrameGain(grid, policy_, rays, r_max_, v, scratch, !distinct_voxels_);
+    return sum;
+  }
 };
 
 }  // namespace
@@ -313,7 +328,8 @@ std::unique_ptr<GainModel> makeGainModel(const GainOptions& gain, const CameraOp
     using P = decltype(policy);
     model = std::make_unique<DenseGainModel<P>>(name, gain.model != "expected_uncertainty", policy,
                                                 gainRayDirections(gain.rays_per_axis, camera.fov_deg),
-                                                camera.max_range_m, gain.path_gain == "distinct_voxels");
+                                                camera.max_range_m, gain.path_gain == "distinct_voxels",
+                                                gain.screen_ray_stride);
   });
   if (!model) failOption("gain.model", gain.model, "has no implementation");
   return model;

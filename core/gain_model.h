@@ -42,6 +42,9 @@ class GainModel {
   // Sum of frame gains of `views` against `grid` (MODEL 5 / 9), one virtual call per candidate.
   virtual double expectedGain(const VoxelGrid& grid, const std::vector<Pose>& views,
                               GainScratch& scratch) const = 0;
+  // expectedGain over the screen's rays (GainOptions::evaluation): every screen_ray_stride-th row
+  // and column of the R x R grid, from row and column stride / 2 (stride 1: every ray).
+  virtual double screenGain(const VoxelGrid& grid, const std::vector<Pose>& views, GainScratch& scratch) const = 0;
   // Gain of one frame.
   virtual double frameGain(const VoxelGrid& grid, const Pose& view, GainScratch& scratch) const = 0;
   // true for the baselines: utility = gain normalised over the candidates, no cost (MODEL 9).

@@ -36,6 +36,17 @@ struct GainOptions {
   // (MissionOptions::stop_when_explored).
   double worth_fraction = 0.0003;
   double gain_scale = 0.3;                     // with balance gain_scale (docs/model.md)
+  // How the candidates' gains are evaluated (docs/model.md 23): "exhaustive" every predicted
+  // frame and ray of every candidate; "screened" first a screen of every candidate (the rays of
+  // every screen_ray_stride-th row and column, the frames every screen_frame_stride spacings),
+  // then exactly the screen_recheck best by screened utility and the screen_recheck_gain
+  // largest screened gains; only an exact gain can be chosen. "checked": screened, and every
+  // decision also scored exhaustively, timed apart, to compare the choices (`vantage bench`).
+  std::string evaluation = "screened";
+  int screen_ray_stride = 2;  // (at most rays_per_axis: a larger one acts as rays_per_axis)
+  int screen_frame_stride = 2;
+  int screen_recheck = 12;
+  int screen_recheck_gain = 3;
   double proximity_max_distance_m = 2.0;       // proximity count: unknown voxels this close count
 
   void validate() const {
@@ -61,6 +72,12 @@ struct GainOptions {
     if (balance != "per_decision" && balance != "gain_scale")
       failOption("gain.balance", balance, "must be one of per_decision, gain_scale");
     requireOpenRange("gain.worth_fraction", worth_fraction, 0.0, 1.0);
+    if (evaluation != "screened" && evaluation != "exhaustive" && evaluation != "checked")
+      failOption("gain.evaluation", evaluation, "must be one of screened, exhaustive, checked");
+    requireRange("gain.screen_ray_stride", screen_ray_stride, 1, 4096);
+    requireRange("gain.screen_frame_stride", screen_frame_stride, 1, 1000);
+    requireRange("gain.screen_recheck", screen_recheck, 1, 100000);
+    requireRange("gain.screen_recheck_gain", screen_recheck_gain, 0, 100000);
     requirePositive("gain.proximity_max_distance_m", proximity_max_distance_m);
     requireAtMost("gain.proximity_max_distance_m", proximity_max_distance_m, 1000.0, "m (1 km)");
   }
@@ -83,6 +100,15 @@ struct GainOptions {
     v("worth_fraction", worth_fraction,
       "a candidate is worth flying to when its gain per metre reaches this share of a new-surface frame "
       "(every ray meets new surface at the hull offset) per frame spacing");
+    v("evaluation", evaluation,
+      "screened: every candidate screened (sparser rays and frames), the best re-checked exactly and only those "
+      "chosen (docs/model.md 23); exhaustive: every frame and ray of every candidate; checked: screened, and "
+      "each decision also scored exhaustively to compare (slow)");
+    v("screen_ray_stride", screen_ray_stride, "screened: the screen's rays, every this-many-th row and column");
+    v("screen_frame_stride", screen_frame_stride, "screened: the screen's frames, every this many frame spacings");
+    v("screen_recheck", screen_recheck, "screened: candidates re-checked exactly, best screened utility first");
+    v("screen_recheck_gain", screen_recheck_gain,
+      "screened: also re-checked exactly, the largest screened gains (they set I_max)");
     v("gain_scale", gain_scale,
       "s in U = s I - cost with balance gain_scale; 0.3 matched the paper's turn balance on the bundled scenes (docs/model.md)");
     v("proximity_max_distance_m", proximity_max_distance_m,

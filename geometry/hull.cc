@@ -67,6 +67,11 @@ void refine(const std::vector<Point3>& points, double offset, double tolerance, 
     }
     return p;
   };
+  // Vertices never move once placed, so an edge's midpoint test and a triangle's centroid test
+  // give the same answer in every round: they are asked once.
+  std::map<std::pair<int, int>, bool> midpoint_off;
+  std::map<std::array<int, 3>, bool> centroid_off;
+  auto offSurface = [&](const Eigen::Vector3d& p) { return std::abs(distanceTo(p) - offset) > tolerance; };
   for (int round = 0; round < kMaxRefineRounds; ++round) {
     std::map<std::pair<int, int>, Eigen::Vector3d> edge_normal;
     for (const Eigen::Vector3i& t : hull.triangles) {
@@ -84,7 +89,13 @@ void refine(const std::vector<Point3>& points, double offset, double tolerance, 
       if (it != split.end() && (it->second >= 0 || !force)) return it->second;
       const Eigen::Vector3d m = 0.5 * (hull.vertices[a] + hull.vertices[b]);
       int index = -1;
-      if (force || std::abs(distanceTo(m) - offset) > tolerance) {
+      bool off = force;
+      if (!off) {
+        const auto [known, fresh] = midpoint_off.try_emplace(key, false);
+        if (fresh) known->second = offSurface(m);
+        off = known->second;
+      }
+      if (off) {
         index = static_cast<int>(hull.vertices.size());
         hull.vertices.push_back(march(m, edge_normal[key].normalized()));
       }
@@ -96,9 +107,11 @@ void refine(const std::vector<Point3>& points, double offset, double tolerance, 
       bool any = false;
       for (int k = 0; k < 3; ++k) any |= edgeVertex(t[k], t[(k + 1) % 3], false) >= 0;
       if (!any) {
-        const double distance =
-            distanceTo((hull.vertices[t[0]] + hull.vertices[t[1]] + hull.vertices[t[2]]) / 3.0);
-        if (std::abs(distance - offset) > tolerance) {
+        std::array<int, 3> key{t[0], t[1], t[2]};
+        std::sort(key.begin(), key.end());
+        const auto [known, fresh] = centroid_off.try_emplace(key, false);
+        if (fresh) known->second = offSurface((hull.vertices[t[0]] + hull.vertices[t[1]] + hull.vertices[t[2]]) / 3.0);
+        if (known->second) {
           int longest = 0;
           double best = -1.0;
           for (int k = 0; k < 3; ++k) {

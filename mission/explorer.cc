@@ -7,9 +7,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <exception>
+#include <future>
 #include <mutex>
 #include <system_error>
 #include <thread>
@@ -78,6 +81,16 @@ double cpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double wallSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // One candidate viewpoint as scored in a decision.
 struct Scored {
   Pose pose;
@@ -93,7 +106,8 @@ struct Scored {
   CostBreakdown cost;
   double utility = -std::numeric_limits<double>::infinity();
   double return_time_s = 0; // from the candidate
-  int frames = 0;           // predicted frames scored
+  int frames = 0;           // predicted frames of its path (MODEL 6)
+  bool gain_exact = false;  // gain over every frame and ray (else the screen's estimate)
 };
 
 // Poses every `spacing_m` along `path` and at its end, yaw towards the axis, fixed pitch.
@@ -265,81 +279,27 @@ struct Explorer::Impl {
     return f;
   }
 
-  // Scores all candidates in parallel: path, return guarantee, predicted gain, cost, utility.
-  void score(std::vector<Scored>& cands, const MapRouter& routes, const Router::Return& back,
-             bool time_cost_active, const WeightRamp& ramp) {
-    const int n = static_cast<int>(cands.size());
-    const int workers = std::max(1, std::min(threads, n));
+  // What one scoring thread keeps: its planner (made on first use), gain scratch and views.
+  struct Worker {
+    std::optional<geometry::PathPlanner> planner;
+    GainScratch scratch;
+    std::vector<Pose> views;
+    double gain_cpu_s = 0;  // spent in gains
+  };
+
+  // Runs fn(worker, i) for i in [0, n) on up to `threads` threads, handing the items out one at a
+  // time (their costs differ); an item's result must not depend on the thread or the order. An
+  // exception in a worker (out of memory, a bug) stops the others and reaches the caller as it
+  // is, after every thread has joined.
+  template <class Fn>
+  void forEach(int n, std::vector<Worker>& workers, const Fn& fn) {
+    const int used = std::max(1, std::min(static_cast<int>(workers.size()), n));
     std::atomic<int> next{0};
-    auto work = [&] {
-      const geometry::PathPlanner planner = routes.newPlanner();
-      const Router router(config, planner, routes.field());
-      GainScratch scratch;
-      std::vector<Pose> views;
-      // Candidates are handed out one at a time (their paths differ in length); a candidate's
-      // score does not depend on the thread or on the order (the planner seeds each query itself).
-      for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
-        if (testing::score_hook) testing::score_hook(i);
-        Scored& c = cands[i];
-        geometry::PathResult pr;
-        if (c.is_home) {
-          pr.reachable = back.planned;
-          pr.path = back.path;
-        } else {
-          pr = router.pathTo(position_m, c.pose.position_m);
-        }
-        if (!pr.reachable) {
-          c.reason = pr.reason.empty() ? "no path" : pr.reason;
-          c.no_path = true;
-          continue;
-        }
-        c.path = pr.path;
-        c.path_length_m = c.path.lengthM();
-        c.max_turn_rad = c.path.maxDirectionChangeRad(direction);
-        const Eigen::Vector3d to_candidate = c.pose.position_m - position_m;
-        if (config.cost.turn_includes_view_legs && leg_direction.norm() > 0 && to_candidate.norm() > 1e-9)
-          c.max_turn_rad = std::max(c.max_turn_rad, geometry::angleBetweenRad(leg_direction, to_candidate));
-        if (!c.is_home) {
-          const Router::Return r = router.returnFrom(c.pose.position_m);
-          if (!r.planned) {  // MODEL 6: only a planned return counts
-            c.reason = "no return home can be planned from it: " + r.reason;
-            c.no_return = true;
-            continue;
-          }
-          c.return_time_s = r.time_s;
-        }
-        const double arrival = t_s + c.path_length_m / config.mission.cruise_speed_mps +
-                               (c.is_home ? 0.0 : config.mission.hover_per_view_s);
-        if (!c.is_home && config.mission.return_guarantee &&
-            arrival + c.return_time_s + config.mission.reserve_s > config.mission.time_limit_s) {
-          c.reason = "home could not be reached in time from it";
-          c.out_of_time = true;
-          continue;
-        }
-        predictedViews(c.path, config.gain.frame_spacing_m, axis_xy, pitch_rad, views);
-        c.frames = static_cast<int>(views.size());
-        c.gain = gain_model->expectedGain(grid, views, scratch);
-        CostInputs in;
-        in.path_length_m = c.path_length_m;
-        in.max_turn_rad = c.max_turn_rad;
-        const Eigen::Vector3d& p = c.pose.position_m;
-        in.obstacle_below = !c.is_home && occupiedBelow(grid, p);
-        in.distance_to_start_m = c.is_home ? 0.0 : (p - home_m).norm();
-        in.altitude_m = c.is_home ? 0.0 : p.z();
-        in.t_s = t_s;
-        in.ramp = ramp;
-        in.time_cost_active = time_cost_active;
-        c.cost = computeCost(config.cost, in);
-        c.valid = true;
-      }
-    };
-    // An exception in a worker (out of memory, a bug) stops the others and reaches the caller
-    // as it is, after every thread has joined.
     std::exception_ptr failure;
     std::mutex failure_mutex;
-    auto guarded = [&] {
+    auto run = [&](Worker& w) {
       try {
-        work();
+        for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) fn(w, i);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -348,12 +308,141 @@ struct Explorer::Impl {
     };
     std::vector<std::thread> pool;
     try {
-      for (int w = 1; w < workers; ++w) pool.emplace_back(guarded);
-    } catch (const std::system_error&) {  // no more threads: the ones started and this one score
+      for (int k = 1; k < used; ++k) pool.emplace_back(run, std::ref(workers[static_cast<std::size_t>(k)]));
+    } catch (const std::system_error&) {  // no more threads: the ones started and this one work
     }
-    guarded();
+    run(workers[0]);
     for (auto& th : pool) th.join();
     if (failure) std::rethrow_exception(failure);
+  }
+
+  // The gain of candidate c's path on worker w: every predicted frame and ray (exact) or the
+  // screen of GainOptions::evaluation (every screen_frame_stride-th frame spacing, the rays of
+  // every screen_ray_stride-th row and column).
+  double pathGain(Scored& c, Worker& w, bool screen) {
+    const double cpu0 = threadCpuSeconds();
+    const GainOptions& go = config.gain;
+    predictedViews(c.path, (screen ? go.screen_frame_stride : 1) * go.frame_spacing_m, axis_xy, pitch_rad, w.views);
+    const double gain = screen ? gain_model->screenGain(grid, w.views, w.scratch)
+                               : gain_model->expectedGain(grid, w.views, w.scratch);
+    w.gain_cpu_s += threadCpuSeconds() - cpu0;
+    return gain;
+  }
+
+  // Path, return guarantee and cost of candidate c (c.valid when it passes them all).
+  void planCandidate(Scored& c, Worker& w, const MapRouter& routes, const Router::Return& back,
+                     bool time_cost_active, const WeightRamp& ramp) {
+    if (!w.planner) w.planner.emplace(routes.newPlanner());
+    const Router router(config, *w.planner, routes.field());
+    geometry::PathResult pr;
+    if (c.is_home) {
+      pr.reachable = back.planned;
+      pr.path = back.path;
+    } else {
+      pr = router.pathTo(position_m, c.pose.position_m);
+    }
+    if (!pr.reachable) {
+      c.reason = pr.reason.empty() ? "no path" : pr.reason;
+      c.no_path = true;
+      return;
+    }
+    c.path = pr.path;
+    c.path_length_m = c.path.lengthM();
+    c.max_turn_rad = c.path.maxDirectionChangeRad(direction);
+    const Eigen::Vector3d to_candidate = c.pose.position_m - position_m;
+    if (config.cost.turn_includes_view_legs && leg_direction.norm() > 0 && to_candidate.norm() > 1e-9)
+      c.max_turn_rad = std::max(c.max_turn_rad, geometry::angleBetweenRad(leg_direction, to_candidate));
+    if (!c.is_home) {
+      const Router::Return r = router.returnFrom(c.pose.position_m);
+      if (!r.planned) {  // MODEL 6: only a planned return counts
+        c.reason = "no return home can be planned from it: " + r.reason;
+        c.no_return = true;
+        return;
+      }
+      c.return_time_s = r.time_s;
+    }
+    const double arrival = t_s + c.path_length_m / config.mission.cruise_speed_mps +
+                           (c.is_home ? 0.0 : config.mission.hover_per_view_s);
+    if (!c.is_home && config.mission.return_guarantee &&
+        arrival + c.return_time_s + config.mission.reserve_s > config.mission.time_limit_s) {
+      c.reason = "home could not be reached in time from it";
+      c.out_of_time = true;
+      return;
+    }
+    predictedViews(c.path, config.gain.frame_spacing_m, axis_xy, pitch_rad, w.views);
+    c.frames = static_cast<int>(w.views.size());
+    CostInputs in;
+    in.path_length_m = c.path_length_m;
+    in.max_turn_rad = c.max_turn_rad;
+    const Eigen::Vector3d& p = c.pose.position_m;
+    in.obstacle_below = !c.is_home && occupiedBelow(grid, p);
+    in.distance_to_start_m = c.is_home ? 0.0 : (p - home_m).norm();
+    in.altitude_m = c.is_home ? 0.0 : p.z();
+    in.t_s = t_s;
+    in.ramp = ramp;
+    in.time_cost_active = time_cost_active;
+    c.cost = computeCost(config.cost, in);
+    c.valid = true;
+  }
+
+  // Scores all candidates in parallel: path, return guarantee, cost, gain, utility (rank). With
+  // gain.evaluation "exhaustive" every valid candidate's gain is exact; with "screened" (docs/
+  // model.md 23) every valid candidate is screened, the screen_recheck best by screened utility
+  // and the screen_recheck_gain largest screened gains are evaluated exactly, and only those can
+  // be chosen; the others keep the screen's estimate scaled to the exact ones.
+  void score(std::vector<Scored>& cands, const MapRouter& routes, const Router::Return& back,
+             bool time_cost_active, const WeightRamp& ramp, bool screened, DecisionTiming& timing) {
+    const int n = static_cast<int>(cands.size());
+    std::vector<Worker> workers(static_cast<std::size_t>(std::max(1, std::min(threads, n))));
+    const double cpu0 = cpuSeconds();
+    forEach(n, workers, [&](Worker& w, int i) {
+      if (testing::score_hook) testing::score_hook(i);
+      Scored& c = cands[static_cast<std::size_t>(i)];
+      planCandidate(c, w, routes, back, time_cost_active, ramp);
+      if (!c.valid) return;
+      c.gain = pathGain(c, w, screened);
+      c.gain_exact = !screened;
+    });
+    if (screened) {
+      // The screen's own ranking picks the candidates to evaluate exactly.
+      rank(cands);
+      std::vector<int> order;
+      for (int i = 0; i < n; ++i)
+        if (cands[static_cast<std::size_t>(i)].valid) order.push_back(i);
+      std::vector<char> pick(static_cast<std::size_t>(n), 0);
+      auto takeBest = [&](int count, auto better) {
+        std::stable_sort(order.begin(), order.end(), better);
+        for (int k = 0; k < std::min<int>(count, static_cast<int>(order.size())); ++k)
+          pick[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 1;
+      };
+      takeBest(config.gain.screen_recheck, [&](int a, int b) { return cands[a].utility > cands[b].utility; });
+      takeBest(config.gain.screen_recheck_gain, [&](int a, int b) { return cands[a].gain > cands[b].gain; });
+      std::vector<int> recheck;
+      for (int i = 0; i < n; ++i)
+        if (pick[static_cast<std::size_t>(i)]) recheck.push_back(i);
+      std::vector<double> screen_gain(static_cast<std::size_t>(n), 0.0);
+      for (int i = 0; i < n; ++i) screen_gain[static_cast<std::size_t>(i)] = cands[static_cast<std::size_t>(i)].gain;
+      forEach(static_cast<int>(recheck.size()), workers, [&](Worker& w, int k) {
+        Scored& c = cands[static_cast<std::size_t>(recheck[static_cast<std::size_t>(k)])];
+        c.gain = pathGain(c, w, false);
+        c.gain_exact = true;
+      });
+      // The others' estimate: the screen times the ratio of exact to screened gains over the
+      // re-checked candidates (for the ranking's display and the explored test only).
+      double exact_sum = 0, screen_sum = 0;
+      for (int i : recheck) {
+        exact_sum += cands[static_cast<std::size_t>(i)].gain;
+        screen_sum += screen_gain[static_cast<std::size_t>(i)];
+      }
+      const double ratio = screen_sum > 0 ? exact_sum / screen_sum : 1.0;
+      for (int i = 0; i < n; ++i) {
+        Scored& c = cands[static_cast<std::size_t>(i)];
+        if (c.valid && !c.gain_exact) c.gain = ratio * screen_gain[static_cast<std::size_t>(i)];
+      }
+      timing.rechecked = static_cast<int>(recheck.size());
+    }
+    for (const Worker& w : workers) timing.gain_cpu_s += w.gain_cpu_s;
+    timing.paths_cpu_s = std::max(0.0, cpuSeconds() - cpu0 - timing.gain_cpu_s);
   }
 
   // The factor of the reported gain: gain.gain_scale with balance gain_scale (the I of U = s I -
@@ -373,13 +462,19 @@ struct Explorer::Impl {
     return worthy;
   }
 
+  static bool anyExact(const std::vector<Scored>& cands) {
+    for (const auto& c : cands)
+      if (c.valid && c.gain_exact) return true;
+    return false;
+  }
+
   // Utilities of the valid candidates: the baselines' normalised gain (MODEL 9), or Eq. (4) with
   // the balance of GainOptions::balance.
   void rank(std::vector<Scored>& cands) const {
     if (gain_model->isBaseline()) {  // MODEL 9: gain normalised over the candidates, no cost
       double best_gain = 0;
       for (const auto& c : cands)
-        if (c.valid) best_gain = std::max(best_gain, c.gain);
+        if (c.valid && (c.gain_exact || !anyExact(cands))) best_gain = std::max(best_gain, c.gain);
       for (auto& c : cands) {
         if (!c.valid) continue;
         c.cost = CostBreakdown{};
@@ -395,10 +490,12 @@ struct Explorer::Impl {
     // per_decision (docs/model.md 20): every term in shares of this decision's own range, the
     // gain of the best candidate, the longest path, half a turn, so that neither the building's
     // size nor the gain's units set the balance; the time terms in units of w_d times that path.
+    // I_max over the exact gains (the screen's estimates only while none is exact).
+    const bool exact = anyExact(cands);
     double best_gain = 0, longest_m = config.gain.frame_spacing_m;
     for (const auto& c : cands) {
       if (!c.valid) continue;
-      best_gain = std::max(best_gain, c.gain);
+      if (c.gain_exact || !exact) best_gain = std::max(best_gain, c.gain);
       longest_m = std::max(longest_m, c.path_length_m);
     }
     const double time_unit = config.cost.distance_weight_per_m * longest_m;
@@ -421,6 +518,7 @@ struct Explorer::Impl {
     bool time_cost_active = false;
     std::vector<Scored> cands;
     int sampled = 0, best = -1, reachable = 0, out_of_time = 0, no_path = 0, no_return = 0, frames = 0;
+    DecisionTiming timing;
     int worthy = 0;        // valid candidates other than the start worth flying to (countWorthy)
     int others_valid = 0;  // valid candidates other than the start
     double best_gain = 0;
@@ -428,6 +526,26 @@ struct Explorer::Impl {
   Decide decide() {
     const MissionOptions& mo = config.mission;
     Decide d;
+    auto t0 = std::chrono::steady_clock::now();
+    // The hull reads the map only: with more than one thread it is wrapped on a second one while
+    // this one builds the clearance field and plans the return (which read the map only too).
+    struct Wrapped {
+      geometry::Hull hull;
+      double wall_s = 0;
+    };
+    auto wrap = [this] {
+      const auto start = std::chrono::steady_clock::now();
+      Wrapped w{geometry::buildHull(grid, config.hull), 0.0};
+      w.wall_s = wallSince(start);
+      return w;
+    };
+    std::future<Wrapped> hull_job;
+    if (threads > 1) {
+      try {
+        hull_job = std::async(std::launch::async, wrap);
+      } catch (const std::system_error&) {  // no thread to be had: wrapped below on this one
+      }
+    }
     d.routes = routesOnMap();
     const Eigen::Vector3i key = grid.keyOf(position_m);
     if (grid.inside(key) && grid.state(grid.index(key.x(), key.y(), key.z())) == VoxelState::Occupied) {
@@ -452,8 +570,11 @@ struct Explorer::Impl {
     if (latched) d.t_critical = std::min(d.t_critical, t_latched_s);  // the ramp starts there
     d.time_cost_active = mo.time_cost && latched;
     const WeightRamp ramp = weightRamp(config.cost, d.t_critical, mo.time_limit_s, mo.reserve_s);
+    d.timing.setup_s = wallSince(t0);
     try {
-      const geometry::Hull hull = geometry::buildHull(grid, config.hull);
+      const Wrapped wrapped = hull_job.valid() ? hull_job.get() : wrap();
+      const geometry::Hull& hull = wrapped.hull;
+      d.timing.hull_s = wrapped.wall_s;
       const auto samples = geometry::sampleCandidates(hull, d.routes->field(), d.routes->area(), mo.box,
                                                       config.candidates, config.camera, rng);
       d.sampled = static_cast<int>(samples.size());
@@ -471,7 +592,24 @@ struct Explorer::Impl {
       h.pose = Pose{home_m, yawTowardsAxis(home_m, axis_xy), pitch_rad};
       d.cands.push_back(h);
     }
-    score(d.cands, *d.routes, d.back, d.time_cost_active, ramp);
+    // gain.evaluation checked: the same candidates scored exhaustively first, timed apart (the
+    // shadow's time is not the decision's), then screened as the decision.
+    std::vector<Scored> shadow;
+    const bool screened = config.gain.evaluation != "exhaustive";
+    if (config.gain.evaluation == "checked") {
+      shadow = d.cands;
+      DecisionTiming shadow_timing;
+      const auto s0 = std::chrono::steady_clock::now();
+      const double c0 = cpuSeconds();
+      score(shadow, *d.routes, d.back, d.time_cost_active, ramp, false, shadow_timing);
+      rank(shadow);
+      d.timing.exhaustive_score_s = wallSince(s0);
+      d.timing.exhaustive_cpu_s = cpuSeconds() - c0;
+    }
+    t0 = std::chrono::steady_clock::now();
+    score(d.cands, *d.routes, d.back, d.time_cost_active, ramp, screened, d.timing);
+    d.timing.score_s = wallSince(t0);
+    t0 = std::chrono::steady_clock::now();
     rank(d.cands);
     d.worthy = countWorthy(d.cands);
     for (int i = 0; i < static_cast<int>(d.cands.size()); ++i) {
@@ -483,8 +621,19 @@ struct Explorer::Impl {
       if (!c.valid) continue;
       ++d.reachable;
       d.others_valid += c.is_home ? 0 : 1;
+      if (!c.gain_exact) continue;  // only an exact gain can be chosen (GainOptions::evaluation)
       d.best_gain = std::max(d.best_gain, c.gain);
       if (d.best < 0 || c.utility > d.cands[d.best].utility) d.best = i;
+    }
+    d.timing.rank_s = wallSince(t0);
+    if (!shadow.empty()) {
+      int best = -1;
+      for (int i = 0; i < static_cast<int>(shadow.size()); ++i)
+        if (shadow[i].valid && (best < 0 || shadow[i].utility > shadow[best].utility)) best = i;
+      d.timing.exhaustive_compared = best >= 0 && d.best >= 0;
+      d.timing.exhaustive_same_choice = best == d.best;
+      if (d.timing.exhaustive_compared)
+        d.timing.exhaustive_utility_gap = shadow[best].utility - shadow[d.best].utility;
     }
     return d;
   }
@@ -548,8 +697,8 @@ struct Explorer::Impl {
       const auto wall0 = std::chrono::steady_clock::now();
       const double cpu0 = cpuSeconds();
       Decide d = decide();
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      const double cpu = cpuSeconds() - cpu0;
+      const double wall = wallSince(wall0) - d.timing.exhaustive_score_s;  // without a check's shadow
+      const double cpu = cpuSeconds() - cpu0 - d.timing.exhaustive_cpu_s;
 
       if (d.status != DecisionStatus::Ok) {
         status = MissionStatus::NoReturn;
@@ -647,6 +796,9 @@ struct Explorer::Impl {
       v.candidates_sampled = d.sampled;
       v.candidates_reachable = d.reachable;
       v.predicted_frames = d.frames;
+      v.timing = d.timing;
+      for (const Scored& k : d.cands)
+        if (k.valid) v.candidates.push_back({k.pose.position_m, k.gain * gainScale(), k.utility, k.is_home, k.gain_exact});
       v.direction_change_deg = std::numeric_limits<double>::quiet_NaN();
       result.views.push_back(v);
       const std::size_t nv = result.views.size();
@@ -782,6 +934,7 @@ Decision Explorer::decideNext(const VehicleState& state) {
   out.dropped_no_path = d.no_path;
   out.dropped_no_return = d.no_return;
   out.dropped_out_of_time = d.out_of_time;
+  out.timing = d.timing;
   const MissionOptions& mo = m.config.mission;
   if (out.status == DecisionStatus::Ok && mo.return_guarantee && state.elapsed_s + d.back.time_s > mo.time_limit_s) {
     out.status = DecisionStatus::OutOfTime;
@@ -812,12 +965,15 @@ Decision Explorer::decideNext(const VehicleState& state) {
     r.cost = c.cost;
     r.utility = c.utility;
     r.return_time_s = c.return_time_s;
+    r.gain_exact = c.gain_exact;
     out.ranked.push_back(std::move(r));
   }
-  std::stable_sort(out.ranked.begin(), out.ranked.end(),
-                   [](const RankedCandidate& a, const RankedCandidate& b) { return a.utility > b.utility; });
+  // Exact gains first (only they can be chosen), each part best utility first.
+  std::stable_sort(out.ranked.begin(), out.ranked.end(), [](const RankedCandidate& a, const RankedCandidate& b) {
+    return a.gain_exact != b.gain_exact ? a.gain_exact : a.utility > b.utility;
+  });
   if (out.status == DecisionStatus::OutOfTime) out.ranked.clear();  // home now: no view to fly to
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.wall_s = wallSince(wall0) - d.timing.exhaustive_score_s;  // without a check's shadow
   return out;
 }
 

@@ -38,6 +38,32 @@ enum class ReturnTrigger { None, HomeCandidate, Guarantee };
 const char* returnTriggerName(ReturnTrigger trigger);
 
 // One chosen viewpoint: a row of metrics.csv.
+// Where a decision's time went (wall seconds of each stage; the parallel stage's path and gain
+// work as CPU seconds summed over the scoring threads).
+struct DecisionTiming {
+  double setup_s = 0;       // clearance field and planner, the return from the vehicle
+  double hull_s = 0;        // the alpha wrap (on a second thread beside the setup when there is one)
+  double score_s = 0;       // the parallel scoring of every candidate (wall)
+  double paths_cpu_s = 0;   // of which planning paths and returns (CPU over the threads)
+  double gain_cpu_s = 0;    // of which the predicted frames' gains (CPU over the threads)
+  double rank_s = 0;        // utilities and the choice
+  int rechecked = 0;        // gain.evaluation screened: candidates whose gain was then made exact
+  // gain.evaluation checked: the same candidates' exhaustive scoring (wall, not part of
+  // this decision's time), whether it chose the same candidate, and by how much the screened
+  // choice's exhaustive utility falls short of the exhaustive best (0 when the same).
+  double exhaustive_score_s = 0, exhaustive_cpu_s = 0;
+  bool exhaustive_compared = false, exhaustive_same_choice = false;
+  double exhaustive_utility_gap = 0;
+};
+
+// A valid candidate of a decision, as the report shows it.
+struct CandidateSummary {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  double gain = 0, utility = 0;  // as in RankedCandidate
+  bool is_home = false;
+  bool gain_exact = true;        // as in RankedCandidate
+};
+
 struct ViewRecord {
   int view = 0;                      // 1-based
   Pose pose;
@@ -63,6 +89,8 @@ struct ViewRecord {
   int candidates_sampled = 0;        // candidates on the hull
   int candidates_reachable = 0;      // with a path and within the return guarantee
   int predicted_frames = 0;          // frames whose gain was computed, over all candidates
+  DecisionTiming timing;             // of the decision that chose this view
+  std::vector<CandidateSummary> candidates;  // the valid candidates of that decision
 };
 
 // The ground truth of the coverage metrics (simulation; empty otherwise).
@@ -127,6 +155,9 @@ struct RankedCandidate {
   CostBreakdown cost;
   double utility = 0;
   double return_time_s = 0;              // from the candidate
+  // The gain over every predicted frame and ray; false: the estimate of gain.evaluation's screen
+  // (a candidate that could not win), and so its utility too.
+  bool gain_exact = true;
 };
 
 struct Decision {
@@ -139,6 +170,7 @@ struct Decision {
   bool time_cost_active = false;
   int dropped_no_path = 0, dropped_no_return = 0, dropped_out_of_time = 0;
   double wall_s = 0;
+  DecisionTiming timing;
 };
 
 class Explorer {

@@ -60,6 +60,24 @@ TEST(GainModel, UnknownRowByHand) {
   EXPECT_NEAR(h.gainOf("unobserved_voxel"), 1.75 * std::log(2.0), 1e-12);
 }
 
+// The screen of gain.evaluation (docs/model.md 23) walks the rays of every screen_ray_stride-th
+// row and column from stride / 2: at R = 3 and stride 3 that is the middle ray alone, the optical
+// axis, which meets the hand-computed row of UnknownRowByHand; at stride 1 it is every ray.
+TEST(GainModel, TheScreenWalksEveryStrideThRowAndColumn) {
+  HandMap h;
+  const double expected = unknownGain(1.25, h.camera, h.map) + 0.5 * unknownGain(1.75, h.camera, h.map) +
+                          0.25 * unknownGain(2.25, h.camera, h.map);
+  h.gain.rays_per_axis = 3;
+  h.gain.screen_ray_stride = 3;
+  GainScratch scratch;
+  EXPECT_NEAR(makeGainModel(h.gain, h.camera, h.map)->screenGain(h.grid, {h.pose}, scratch), expected,
+              1e-9 * expected);
+  h.gain.screen_ray_stride = 1;
+  const auto model = makeGainModel(h.gain, h.camera, h.map);
+  EXPECT_EQ(model->screenGain(h.grid, {h.pose}, scratch), model->expectedGain(h.grid, {h.pose}, scratch));
+  EXPECT_GT(model->expectedGain(h.grid, {h.pose}, scratch), expected);  // the 8 other rays add voxels
+}
+
 TEST(GainModel, VisibilityCutStopsTheRay) {
   HandMap h;
   h.gain.min_visibility = 0.3;  // after two unknown voxels P_vis = 0.25 < 0.3

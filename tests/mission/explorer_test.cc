@@ -9,6 +9,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/map_update.h"
 #include "core/synthetic.h"
 #include "geometry/clearance.h"
 
@@ -285,6 +286,95 @@ TEST(Explorer, ADecisionOnAFullyKnownMapSaysExplored) {
   EXPECT_STREQ(decisionStatusName(d.status), "explored");
   EXPECT_NE(d.message.find("worth"), std::string::npos) << d.message;
   EXPECT_FALSE(d.ranked.empty());
+}
+
+// gain.evaluation (docs/model.md 23). A state half seen: the building's front, from two views.
+VoxelGrid halfSeenMap(const Config& c) {
+  SyntheticSensor sensor(building(), c.camera);
+  VoxelGrid map(c.mission.box, c.map);
+  MapUpdater updater(c.map, c.camera);
+  DepthFrame frame;
+  for (const double x : {-4.0, 4.0}) {
+    Pose p;
+    p.position_m = Eigen::Vector3d(x, -11, 6);
+    p.yaw_rad = yawTowardsAxis(p.position_m, Eigen::Vector2d::Zero());
+    p.pitch_rad = degToRad(c.camera.mount_pitch_deg);
+    sensor.frameAt(p, 0, frame);
+    updater.integrate(map, frame);
+  }
+  return map;
+}
+Decision decisionWith(Config c, const std::string& evaluation, int recheck) {
+  c.gain.evaluation = evaluation;
+  c.gain.screen_recheck = recheck;
+  Explorer e(c, halfSeenMap(c), 2);
+  VehicleState state;
+  state.position_m = Eigen::Vector3d(0, -10.5, 6);
+  return e.decideNext(state);
+}
+
+// A screen that re-checks every candidate evaluates every gain exactly: the decision is the
+// exhaustive one, candidate for candidate, to the last bit.
+TEST(Explorer, AScreenThatRechecksEveryCandidateIsTheExhaustiveDecision) {
+  const Config c = smallConfig();
+  const Decision all = decisionWith(c, "exhaustive", 1);
+  const Decision screened = decisionWith(c, "screened", 100000);
+  ASSERT_EQ(all.status, DecisionStatus::Ok) << all.message;
+  ASSERT_GT(all.ranked.size(), 10u);
+  ASSERT_EQ(screened.ranked.size(), all.ranked.size());
+  for (std::size_t i = 0; i < all.ranked.size(); ++i) {
+    EXPECT_EQ(screened.ranked[i].pose.position_m, all.ranked[i].pose.position_m) << i;
+    EXPECT_EQ(screened.ranked[i].gain, all.ranked[i].gain) << i;
+    EXPECT_EQ(screened.ranked[i].utility, all.ranked[i].utility) << i;
+    EXPECT_TRUE(screened.ranked[i].gain_exact);
+  }
+}
+
+// With the default screen, the re-checked candidates (the 12 best screened utilities and the 3
+// largest screened gains: 12 to 15 of them) carry their exact gain, the same as the exhaustive
+// decision's for the same candidate, and come first; the others carry the screen's estimate.
+TEST(Explorer, TheScreenedDecisionChoosesAmongExactGains) {
+  const Config c = smallConfig();
+  const Decision all = decisionWith(c, "exhaustive", 1);
+  const Decision screened = decisionWith(c, "screened", c.gain.screen_recheck);
+  ASSERT_EQ(screened.status, DecisionStatus::Ok) << screened.message;
+  ASSERT_EQ(screened.ranked.size(), all.ranked.size());
+  ASSERT_GT(all.ranked.size(), 15u);  // so that some are screened only
+  std::size_t exact = 0;
+  while (exact < screened.ranked.size() && screened.ranked[exact].gain_exact) ++exact;
+  EXPECT_GE(exact, 12u);
+  EXPECT_LE(exact, 15u);
+  for (std::size_t i = exact; i < screened.ranked.size(); ++i) EXPECT_FALSE(screened.ranked[i].gain_exact) << i;
+  for (std::size_t i = 0; i < exact; ++i) {
+    const auto same = std::find_if(all.ranked.begin(), all.ranked.end(), [&](const RankedCandidate& r) {
+      return r.pose.position_m == screened.ranked[i].pose.position_m;
+    });
+    ASSERT_NE(same, all.ranked.end());
+    EXPECT_EQ(screened.ranked[i].gain, same->gain) << i;
+  }
+  // On this state the screen picks the exhaustive choice.
+  EXPECT_EQ(screened.ranked[0].pose.position_m, all.ranked[0].pose.position_m);
+}
+
+// gain.evaluation checked flies the screened mission (the exhaustive shadow changes nothing) and
+// records for each decision whether the exhaustive evaluation chose the same candidate.
+TEST(Explorer, ACheckedMissionFliesTheScreenedViewsAndComparesEachDecision) {
+  Config c = smallConfig();
+  c.mission.max_views = 3;
+  c.gain.evaluation = "screened";
+  const std::vector<Eigen::Vector3d> screened = viewsOf(c, building());
+  c.gain.evaluation = "checked";
+  SyntheticSensor sensor(building(), c.camera);
+  Explorer e(c, sensor, {}, 2);
+  const MissionResult r = e.run();
+  ASSERT_EQ(r.views.size(), screened.size());
+  for (std::size_t i = 0; i < screened.size(); ++i) {
+    EXPECT_EQ(r.views[i].pose.position_m, screened[i]) << i;
+    EXPECT_TRUE(r.views[i].timing.exhaustive_compared) << i;
+    EXPECT_GT(r.views[i].timing.exhaustive_score_s, 0.0) << i;
+    EXPECT_GE(r.views[i].timing.exhaustive_utility_gap, 0.0) << i;
+    EXPECT_EQ(r.views[i].timing.exhaustive_same_choice, r.views[i].timing.exhaustive_utility_gap == 0.0) << i;
+  }
 }
 
 TEST(Explorer, AScoringThreadsExceptionReachesTheCaller) {
