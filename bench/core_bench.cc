@@ -85,6 +85,36 @@ BENCHMARK(BM_FrameGain)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The octant free-space fields of the gain's walk, rebuilt once per map change (per decision and
 // scoring thread).
+// A candidate's path gain (MODEL 6, distinct voxels): a 40 m straight path past the half-explored
+// state, frames every 1 m looking at the box's axis. Arg 0: exhaustive (every frame and ray);
+// arg 1: the screen of gain.evaluation screened (every second frame, a quarter of the rays).
+void BM_PathGain(benchmark::State& state) {
+  const bool screen = state.range(0) == 1;
+  const MapOptions map;
+  const CameraOptions camera;
+  const GainOptions gain;
+  const VoxelGrid& grid = benchState();
+  const auto model = makeGainModel(gain, camera, map);
+  const Box box = benchmarkBox();
+  const Eigen::Vector2d axis = box.center().head<2>();
+  const Eigen::Vector3d a(box.min_m.x() - 4.0, box.min_m.y() - 4.0, 8.0), b = a + Eigen::Vector3d(40.0, 0, 4.0).normalized() * 40.0;
+  std::vector<Pose> views;
+  const int stride = screen ? gain.screen_frame_stride : 1;
+  for (int k = stride; k <= 40; k += stride) {
+    Pose p;
+    p.position_m = a + (b - a) * (k / 40.0);
+    p.yaw_rad = yawTowardsAxis(p.position_m, axis);
+    p.pitch_rad = degToRad(camera.mount_pitch_deg);
+    views.push_back(p);
+  }
+  GainScratch scratch;
+  model->expectedGain(grid, views, scratch);  // the octant fields, once
+  for (auto _ : state)
+    benchmark::DoNotOptimize(screen ? model->screenGain(grid, views, scratch) : model->expectedGain(grid, views, scratch));
+  state.counters["frames"] = static_cast<double>(views.size());
+}
+BENCHMARK(BM_PathGain)->Arg(0)->Arg(1)->ArgName("screen")->Unit(benchmark::kMillisecond);
+
 void BM_OctantFields(benchmark::State& state) {
   const VoxelGrid& grid = benchState();
   GainScratch scratch;

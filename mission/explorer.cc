@@ -287,19 +287,21 @@ struct Explorer::Impl {
     double gain_cpu_s = 0;  // spent in gains
   };
 
-  // Runs fn(worker, i) for i in [0, n) on up to `threads` threads, handing the items out one at a
-  // time (their costs differ); an item's result must not depend on the thread or the order. An
-  // exception in a worker (out of memory, a bug) stops the others and reaches the caller as it
-  // is, after every thread has joined.
+  // Runs fn(worker, i) for every i of `items` on up to `threads` threads, handing the items out one
+  // at a time in that order (the costliest first, so that no thread is left with a long one at the
+  // end); an item's result must not depend on the thread or the order. An exception in a worker
+  // (out of memory, a bug) stops the others and reaches the caller as it is, after every thread
+  // has joined.
   template <class Fn>
-  void forEach(int n, std::vector<Worker>& workers, const Fn& fn) {
+  void forEach(const std::vector<int>& items, std::vector<Worker>& workers, const Fn& fn) {
+    const int n = static_cast<int>(items.size());
     const int used = std::max(1, std::min(static_cast<int>(workers.size()), n));
     std::atomic<int> next{0};
     std::exception_ptr failure;
     std::mutex failure_mutex;
     auto run = [&](Worker& w) {
       try {
-        for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) fn(w, i);
+        for (int k = next.fetch_add(1); k < n; k = next.fetch_add(1)) fn(w, items[static_cast<std::size_t>(k)]);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -391,11 +393,19 @@ struct Explorer::Impl {
   // and the screen_recheck_gain largest screened gains are evaluated exactly, and only those can
   // be chosen; the others keep the screen's estimate scaled to the exact ones.
   void score(std::vector<Scored>& cands, const MapRouter& routes, const Router::Return& back,
-             bool time_cost_active, const WeightRamp& ramp, bool screened, DecisionTiming& timing) {
+             bool time_cost_active, const WeightRamp& ramp, bool screened, std::vector<Worker>& workers,
+             DecisionTiming& timing) {
     const int n = static_cast<int>(cands.size());
-    std::vector<Worker> workers(static_cast<std::size_t>(std::max(1, std::min(threads, n))));
     const double cpu0 = cpuSeconds();
-    forEach(n, workers, [&](Worker& w, int i) {
+    // The farthest candidates first: their paths, and so their gains, cost the most.
+    std::vector<int> items(static_cast<std::size_t>(n));
+    std::vector<double> reach_m(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      items[static_cast<std::size_t>(i)] = i;
+      reach_m[static_cast<std::size_t>(i)] = (cands[static_cast<std::size_t>(i)].pose.position_m - position_m).norm();
+    }
+    std::stable_sort(items.begin(), items.end(), [&](int a, int b) { return reach_m[a] > reach_m[b]; });
+    forEach(items, workers, [&](Worker& w, int i) {
       if (testing::score_hook) testing::score_hook(i);
       Scored& c = cands[static_cast<std::size_t>(i)];
       planCandidate(c, w, routes, back, time_cost_active, ramp);
@@ -420,10 +430,11 @@ struct Explorer::Impl {
       std::vector<int> recheck;
       for (int i = 0; i < n; ++i)
         if (pick[static_cast<std::size_t>(i)]) recheck.push_back(i);
+      std::stable_sort(recheck.begin(), recheck.end(), [&](int a, int b) { return cands[a].frames > cands[b].frames; });
       std::vector<double> screen_gain(static_cast<std::size_t>(n), 0.0);
       for (int i = 0; i < n; ++i) screen_gain[static_cast<std::size_t>(i)] = cands[static_cast<std::size_t>(i)].gain;
-      forEach(static_cast<int>(recheck.size()), workers, [&](Worker& w, int k) {
-        Scored& c = cands[static_cast<std::size_t>(recheck[static_cast<std::size_t>(k)])];
+      forEach(recheck, workers, [&](Worker& w, int i) {
+        Scored& c = cands[static_cast<std::size_t>(i)];
         c.gain = pathGain(c, w, false);
         c.gain_exact = true;
       });
@@ -441,7 +452,10 @@ struct Explorer::Impl {
       }
       timing.rechecked = static_cast<int>(recheck.size());
     }
-    for (const Worker& w : workers) timing.gain_cpu_s += w.gain_cpu_s;
+    for (Worker& w : workers) {
+      timing.gain_cpu_s += w.gain_cpu_s;
+      w.gain_cpu_s = 0;
+    }
     timing.paths_cpu_s = std::max(0.0, cpuSeconds() - cpu0 - timing.gain_cpu_s);
   }
 
@@ -570,6 +584,13 @@ struct Explorer::Impl {
     if (latched) d.t_critical = std::min(d.t_critical, t_latched_s);  // the ramp starts there
     d.time_cost_active = mo.time_cost && latched;
     const WeightRamp ramp = weightRamp(config.cost, d.t_critical, mo.time_limit_s, mo.reserve_s);
+    // The scoring threads' state; the free-space fields of the paper's gain are computed here,
+    // once, while the hull is being wrapped, and copied to the other threads.
+    std::vector<Worker> workers(static_cast<std::size_t>(std::max(1, threads)));
+    if (!gain_model->isBaseline()) {
+      workers[0].scratch.octantDistance(grid);
+      for (std::size_t k = 1; k < workers.size(); ++k) workers[k].scratch.shareOctantFields(workers[0].scratch);
+    }
     d.timing.setup_s = wallSince(t0);
     try {
       const Wrapped wrapped = hull_job.valid() ? hull_job.get() : wrap();
@@ -601,13 +622,14 @@ struct Explorer::Impl {
       DecisionTiming shadow_timing;
       const auto s0 = std::chrono::steady_clock::now();
       const double c0 = cpuSeconds();
-      score(shadow, *d.routes, d.back, d.time_cost_active, ramp, false, shadow_timing);
+      std::vector<Worker> shadow_workers(workers.size());
+      score(shadow, *d.routes, d.back, d.time_cost_active, ramp, false, shadow_workers, shadow_timing);
       rank(shadow);
       d.timing.exhaustive_score_s = wallSince(s0);
       d.timing.exhaustive_cpu_s = cpuSeconds() - c0;
     }
     t0 = std::chrono::steady_clock::now();
-    score(d.cands, *d.routes, d.back, d.time_cost_active, ramp, screened, d.timing);
+    score(d.cands, *d.routes, d.back, d.time_cost_active, ramp, screened, workers, d.timing);
     d.timing.score_s = wallSince(t0);
     t0 = std::chrono::steady_clock::now();
     rank(d.cands);
