@@ -33,11 +33,13 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The main job: a whole simulated exploration of the bundled default scene.
-DEMO_FLAGS ?= --scene gz_house_1 --views 20 --out out/demo
+DEMO_OUT ?= out/demo
+DEMO_FLAGS ?= --scene gz_house_1 --views 20 --out $(DEMO_OUT)
 # Builds only the vantage binary (make test builds the rest).
 demo: configure
 	cmake --build $(BUILD) --target vantage -j $(JOBS)
 	./$(BUILD)/bin/vantage simulate $(DEMO_FLAGS)
+	@echo "make demo: open file://$(abspath $(DEMO_OUT))/report.html in a browser (docs/report.md)"
 
 bench: configure
 	cmake --build $(BUILD) --target vantage -j $(JOBS)

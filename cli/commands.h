@@ -29,5 +29,6 @@ Command addPlanCommand(CLI::App& app);      // plan_command.cc
 Command addIntegrateCommand(CLI::App& app); // integrate_command.cc
 Command addNextCommand(CLI::App& app);      // next_command.cc
 Command addSessionCommand(CLI::App& app);   // session_command.cc
+Command addReportCommand(CLI::App& app);    // report_command.cc
 
 }  // namespace vantage::cli

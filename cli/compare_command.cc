@@ -12,10 +12,12 @@
 #include <thread>
 
 #include "cli/commands.h"
+#include "cli/replan_support.h"
 #include "cli/sim_setup.h"
 #include "cli/simulation_run.h"
 #include "core/error.h"
 #include "io/report.h"
+#include "io/report_html.h"
 
 namespace vantage::cli {
 
@@ -101,7 +103,8 @@ Command addCompareCommand(CLI::App& app) {
                   const Job& job = jobs[j];
                   const std::string dir = args->sim.out + "/runs/" + methods[job.method] + "/start_" +
                                           std::to_string(job.start + 1);
-                  SimulationOutcome o = runSimulation(configs[j], scene, dir, 1, false, "", onView);
+                  SimulationOutcome o =
+                      runSimulation(configs[j], scene, dir, 1, false, "", onView, false);
                   results[job.method].runs[job.start] = std::move(o.result);
                   std::lock_guard<std::mutex> lock(mutex);
                   std::fprintf(stderr, "%scompare: %zu/%zu runs done (%s, start %zu)\n", tty ? "\r" : "", ++done,
@@ -119,8 +122,11 @@ Command addCompareCommand(CLI::App& app) {
             for (auto& t : pool) t.join();
             if (failure) std::rethrow_exception(failure);
             io::writeComparisonReport(results, args->sim.out);
+            const io::ReportWritten page = io::writeReport(args->sim.out);
             std::cout << "compare: " << jobs.size() << " runs; tables, figures and summary.md in "
-                      << args->sim.out << "/\n";
+                      << args->sim.out << "/\nreport: " << page.html_path
+                      << " (open it in a browser)\n";
+            warnReport(page);
             return 0;
           }};
 }

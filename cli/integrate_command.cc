@@ -28,7 +28,7 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 
 Command addIntegrateCommand(CLI::App& app) {
   struct Flags {
-    std::string map, mission_file;
+    std::string map, mission_file, report;
     std::vector<std::string> frames;
     double wait_s = 0.0;
     int checkpoint_frames = 25;
@@ -65,6 +65,11 @@ Command addIntegrateCommand(CLI::App& app) {
                   "checkpoint when this many seconds passed since the last one (default 10)")
       ->check(CLI::Range(0.0, 86400.0));
   sub->add_flag("-q,--quiet", flags->quiet, "no progress lines on stderr");
+  sub->add_option(
+      "--report", flags->report,
+      "live report folder: report.html (the map, the frames' sensor origins, the newest "
+      "decision of next --report) rewritten at every checkpoint; an open page reloads it "
+      "(docs/report.md)");
   sub->add_option("frames", flags->frames, "FRAME files (.png/.json depth frames, .ply or .pcd clouds)")
       ->required();
   Command command;
@@ -94,6 +99,8 @@ Command addIntegrateCommand(CLI::App& app) {
     std::size_t saved = 0;  // frames of this call in the checkpoint on disk
     int checkpoints = 0;
     Clock::time_point last_checkpoint = Clock::now();
+    std::vector<Eigen::Vector3d> unreported;  // sensor origins not yet in the report's frames.csv
+    const mission::Config report_config = configForMap(setup, map);
     auto checkpoint = [&](std::size_t done) {
       try {
         const std::string warning = io::saveMap(map, flags->map);
@@ -106,6 +113,11 @@ Command addIntegrateCommand(CLI::App& app) {
       saved = done;
       ++checkpoints;
       last_checkpoint = Clock::now();
+      if (!flags->report.empty()) {  // the live report after each batch of frames
+        warnReport(writeLiveReport(flags->report, map, io::mapStem(flags->map), report_config,
+                                   unreported));
+        unreported.clear();
+      }
     };
     for (std::size_t i = 0; i < n; ++i) {
       const FrameInput f = readFrameInput(flags->frames[i]);
@@ -113,6 +125,7 @@ Command addIntegrateCommand(CLI::App& app) {
         updater.integrate(map, f.cloud);
       else
         updater.integrate(map, f.depth);
+      unreported.push_back(f.origin_m());
       occupied += updater.lastStats().occupied_updates;
       free += updater.lastStats().free_updates;
       const bool last = i + 1 == n;

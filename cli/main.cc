@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
   add(cli::addIntegrateCommand(app));
   add(cli::addNextCommand(app));
   add(cli::addSessionCommand(app));
+  add(cli::addReportCommand(app));
 
   try {
     app.parse(argc, argv);

@@ -16,7 +16,7 @@ namespace vantage::cli {
 
 Command addNextCommand(CLI::App& app) {
   struct Flags {
-    std::string map, state, mission_file, out;
+    std::string map, state, mission_file, out, report;
     int count = 1;
     int threads = 0;
   };
@@ -49,7 +49,12 @@ Command addNextCommand(CLI::App& app) {
       "mission file (YAML): start, time limit, costs, flight area (the box is the map's); with "
       "--out it must give home:");
   sub->add_option("--count", flags->count, "number of viewpoints K")->capture_default_str();
-  sub->add_option("--out", flags->out, "folder for the updated remaining mission");
+  sub->add_option("--out", flags->out,
+                  "folder for the updated remaining mission (with report.html)");
+  sub->add_option(
+      "--report", flags->report,
+      "live report folder: report.html shows this decision, its candidates and the remaining "
+      "mission on the map, and an open page reloads it (docs/report.md)");
   sub->add_option("--threads", flags->threads, "scoring threads (default: all cores)");
   Command command;
   command.app = sub;
@@ -72,15 +77,29 @@ Command addNextCommand(CLI::App& app) {
     const mission::VehicleState state = parseState(state_json, name);
     const mission::Config config = configForMap(setup, map);
     std::vector<mission::RankedCandidate> chosen;
-    nlohmann::json reply =
-        decideJson(config, setup.polygon_m, map, state, flags->count, &chosen, flags->threads);
-    if (reply["status"] != "ok" && reply["status"] != "explored") {  // no view: say why, exit 4
+    std::vector<mission::CandidateSummary> valid;
+    nlohmann::json reply = decideJson(config, setup.polygon_m, map, state, flags->count, &chosen,
+                                      flags->threads, &valid);
+    const bool has_view = reply["status"] == "ok" || reply["status"] == "explored";
+    io::LiveDecision live;
+    if (!flags->report.empty()) {  // also for a decision without a view: the page shows why
+      reply["report"] = flags->report + "/report.html";
+      live = liveDecision(config, setup.polygon_m, map, state, reply, chosen, valid);
+      warnReport(writeLiveReport(flags->report, map, io::mapStem(flags->map), config, {}, &live));
+    }
+    if (!has_view) {  // no view: say why, exit 4
       std::cout << reply.dump(2) << "\n";
       throw PlanningError(reply["reason"].get<std::string>());
     }
     if (!flags->out.empty()) {
-      writePlanOutputs(mission::remainingPlan(config, setup.polygon_m, map, state, chosen), config,
-                       flags->out);
+      PlanReport report;
+      report.map = &map;
+      report.map_name = io::mapStem(flags->map);
+      report.candidates = {{1, valid}};
+      warnReport(writePlanOutputs(
+          live.has_remaining ? live.remaining
+                             : mission::remainingPlan(config, setup.polygon_m, map, state, chosen),
+          config, flags->out, io::Firmware::Px4, report));
       reply["out"] = flags->out;
     }
     std::cout << reply.dump(2) << "\n";

@@ -153,8 +153,8 @@ void printPlanSummary(const mission::MissionPlan& plan, const std::string& dir,
   std::cout
       << line << "outputs: " << dir
       << "/ (mission.plan, mission.waypoints, mission_litchi*.csv, mission.kml, mission.geojson, "
-         "mission.kmz, timeline.csv, plan.json, run.yaml; camera poses for photogrammetry: geo.txt, "
-         "colmap_images.txt, colmap_positions.txt, camera_poses.csv)\n";
+         "mission.kmz, timeline.csv, plan.json, run.yaml, report.html; camera poses for "
+         "photogrammetry: geo.txt, colmap_images.txt, colmap_positions.txt, camera_poses.csv)\n";
 }
 
 }  // namespace
@@ -174,7 +174,8 @@ Command addPlanCommand(CLI::App& app) {
       "around the (still unknown) box, flown in altitude bands by azimuth around the box centre\n"
       "from take-off, cut so that the vehicle is home within the time limit (mission.time_limit_s\n"
       "minus mission.reserve_s). With --prior: the whole exploration simulated on the prior.\n"
-      "Writes every waypoint format (see 'vantage export'), plan.json and run.yaml into --out.");
+      "Writes every waypoint format (see 'vantage export'), plan.json, run.yaml and report.html\n"
+      "(the page with the 3-D view, docs/report.md) into --out.");
   sub->add_option(
       "--mission", flags->mission_file,
       "mission file (YAML, see 'vantage config --print-defaults'); required: it must give home: "
@@ -255,27 +256,39 @@ Command addPlanCommand(CLI::App& app) {
     const mission::Config& config = setup.config;
     mission::MissionPlan plan;
     std::string what;
+    std::optional<VoxelGrid> unknown_map;       // the survey's: the box, all unknown
+    std::optional<io::SimulatedSensor> sensor;  // with a prior (the explorer keeps a reference)
+    std::optional<mission::Explorer> explorer;
+    PlanReport report;
     if (!scene) {
       std::string end_reason;
       plan = mission::initialSurvey(config, setup.polygon_m, &end_reason);
       what = "initial survey on the first hull (no prior): " + end_reason;
+      unknown_map.emplace(config.mission.box, config.map);
+      report.map = &*unknown_map;
+      report.map_name = "the box, all unknown (no prior)";
     } else {
-      io::SimulatedSensor sensor(scene->mesh, config.camera, config.mission.seed);
-      io::checkStartOutsideScene(sensor.renderer(), config.mission.start_m);
-      mission::Explorer explorer(config, sensor, {}, flags->threads);
-      explorer.setGeofence(setup.polygon_m);
+      sensor.emplace(scene->mesh, config.camera, config.mission.seed);
+      io::checkStartOutsideScene(sensor->renderer(), config.mission.start_m);
+      explorer.emplace(config, *sensor, mission::SurfaceTruth{}, flags->threads);
+      explorer->setGeofence(setup.polygon_m);
       const bool tty = ::isatty(STDERR_FILENO);
-      const mission::MissionResult r = explorer.run([&](const mission::Progress& p) {
+      const mission::MissionResult r = explorer->run([&](const mission::Progress& p) {
         if (!flags->quiet) printProgress(p, "", tty);
       });
       if (!flags->quiet && tty) std::fprintf(stderr, "\n");
+      report.map = &explorer->map();
+      report.map_name = "the map the simulation on the prior ends with";
+      report.candidates = io::missionCandidates(r);
       plan = r.plan;
       if (setup.polygon_m.size() >= 3) plan.geofence_m = setup.polygon_m;
       what = std::string("exploration simulated on the prior ") + flags->prior + prior_frame + ": " +
              mission::statusName(r.status) + " (" + r.reason + ")";
     }
-    writePlanOutputs(plan, config, flags->out, firmware);
+    const io::ReportWritten page = writePlanOutputs(plan, config, flags->out, firmware, report);
     printPlanSummary(plan, flags->out, what);
+    std::cout << "report: " << page.html_path << " (open it in a browser)\n";
+    warnReport(page);
     if (setup.polygon_m.size() >= 3) {  // a last check: the Explorer plans inside the polygon
       FlightArea area;
       area.polygon_m = setup.polygon_m;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 
 #include "cli/sim_setup.h"
 #include "core/camera.h"
@@ -23,6 +24,7 @@
 #include "io/plan_io.h"
 #include "mission/routing.h"
 #include "mission/site.h"
+#include "mission/survey.h"
 
 namespace vantage::cli {
 
@@ -229,7 +231,8 @@ nlohmann::json candidateJson(const mission::RankedCandidate& c) {
 nlohmann::json decideJson(const mission::Config& config,
                           const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
                           const mission::VehicleState& state, int count,
-                          std::vector<mission::RankedCandidate>* chosen, int threads) {
+                          std::vector<mission::RankedCandidate>* chosen, int threads,
+                          std::vector<mission::CandidateSummary>* valid) {
   mission::Explorer explorer(config, map, threads);
   explorer.setGeofence(polygon_m);
   const mission::Decision d = explorer.decideNext(state);
@@ -265,6 +268,12 @@ nlohmann::json decideJson(const mission::Config& config,
   j["time_cost_active"] = d.time_cost_active;
   j["decision_wall_s"] = d.wall_s;
   if (chosen) *chosen = std::move(picked);
+  if (valid) {
+    std::vector<mission::RankedCandidate> inside;
+    for (const auto& c : d.ranked)
+      if (area.containsXY(c.pose.position_m.head<2>())) inside.push_back(c);
+    *valid = io::candidateSummaries(inside);
+  }
   return j;
 }
 
@@ -276,13 +285,60 @@ std::vector<Eigen::Vector2d> geofenceFor(const mission::Config& config,
       b.min_m.head<2>(), {b.max_m.x(), b.min_m.y()}, b.max_m.head<2>(), {b.min_m.x(), b.max_m.y()}};
 }
 
-void writePlanOutputs(const mission::MissionPlan& plan, const mission::Config& config,
-                      const std::string& dir, io::Firmware firmware) {
+io::ReportWritten writePlanOutputs(const mission::MissionPlan& plan, const mission::Config& config,
+                                   const std::string& dir, io::Firmware firmware,
+                                   const PlanReport& report) {
   io::OutputFolder out(dir);  // the whole set, or the previous one
   io::exportAll(plan, out.path(), firmware);
   io::savePlan(plan, out.path());
   io::writeConfig(config, out.path() + "/run.yaml");
+  if (!report.candidates.empty())
+    io::writeFileAtomic(out.path() + "/candidates.csv", io::candidatesCsv(report.candidates));
+  io::ReportOptions page;
+  page.map = report.map;
+  page.map_name = report.map_name;
+  page.shown_dir = dir;
+  io::ReportWritten written = io::writeReport(out.path(), page);
+  written.html_path = dir + "/report.html";
   out.commit();
+  return written;
+}
+
+io::LiveDecision liveDecision(const mission::Config& config,
+                              const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
+                              const mission::VehicleState& state, const nlohmann::json& reply,
+                              const std::vector<mission::RankedCandidate>& chosen,
+                              std::vector<mission::CandidateSummary> valid) {
+  io::LiveDecision live;
+  live.reply_json = reply.dump();
+  live.vehicle_m = state.position_m;
+  live.elapsed_s = state.elapsed_s;
+  live.candidates = std::move(valid);
+  if (reply["status"] == "ok" || reply["status"] == "explored") {
+    try {
+      live.remaining = mission::remainingPlan(config, polygon_m, map, state, chosen);
+      live.has_remaining = true;
+    } catch (const PlanningError& e) {
+      live.remaining_note = std::string("none: ") + e.what();
+    }
+  }
+  return live;
+}
+
+io::ReportWritten writeLiveReport(const std::string& dir, const VoxelGrid& map,
+                                  const std::string& map_name, const mission::Config& config,
+                                  const std::vector<Eigen::Vector3d>& new_frames,
+                                  const io::LiveDecision* decision) {
+  io::appendLiveFrames(dir, new_frames, config);
+  if (decision) io::writeLiveDecision(dir, *decision, config);
+  io::ReportOptions page;
+  page.map = &map;
+  page.map_name = map_name;
+  return io::writeReport(dir, page);
+}
+
+void warnReport(const io::ReportWritten& report) {
+  if (!report.warning.empty()) std::cerr << "vantage: warning: " << report.warning << "\n";
 }
 
 }  // namespace vantage::cli

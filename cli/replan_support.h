@@ -15,6 +15,7 @@
 #include "core/voxel_grid.h"
 #include "cli/session_protocol.h"
 #include "io/export_common.h"
+#include "io/report_html.h"
 #include "mission/config.h"
 #include "mission/explorer.h"
 #include "mission/mission_plan.h"
@@ -82,18 +83,52 @@ mission::Config configForMap(const MissionSetup& setup, const VoxelGrid& map);
 
 // Decides from `state` and returns the JSON reply of `vantage next` (top `count` views, the
 // candidates outside the flight area polygon dropped). `chosen` receives those views;
-// `threads`: scoring threads (0 = all cores).
+// `threads`: scoring threads (0 = all cores); `valid` (for the report) every valid candidate
+// inside the flight area.
 nlohmann::json decideJson(const mission::Config& config,
                           const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
                           const mission::VehicleState& state, int count,
-                          std::vector<mission::RankedCandidate>* chosen = nullptr, int threads = 0);
+                          std::vector<mission::RankedCandidate>* chosen = nullptr, int threads = 0,
+                          std::vector<mission::CandidateSummary>* valid = nullptr);
 
 // The geofence written with a plan: the polygon, else the planning rectangle around the box.
 std::vector<Eigen::Vector2d> geofenceFor(const mission::Config& config,
                                          const std::vector<Eigen::Vector2d>& polygon_m);
 
-// plan.json, every export format and run.yaml into `dir` (created).
-void writePlanOutputs(const mission::MissionPlan& plan, const mission::Config& config,
-                      const std::string& dir, io::Firmware firmware = io::Firmware::Px4);
+// What report.html of a plan folder draws beside the plan: the map planned on (none: the page
+// says so) and the candidates of the decisions that chose the views (candidates.csv; none for an
+// initial survey).
+struct PlanReport {
+  const VoxelGrid* map = nullptr;
+  std::string map_name;
+  std::vector<io::DecisionCandidates> candidates;
+};
+
+// plan.json, every export format, run.yaml, candidates.csv (when there are candidates) and
+// report.html into `dir` (created), as one set.
+io::ReportWritten writePlanOutputs(const mission::MissionPlan& plan, const mission::Config& config,
+                                   const std::string& dir,
+                                   io::Firmware firmware = io::Firmware::Px4,
+                                   const PlanReport& report = {});
+
+// The newest decision for the live report: `reply` (decideJson's), the state, the valid
+// candidates and, when the decision has a view, the remaining mission through `chosen`
+// (mission::remainingPlan; when it cannot be planned, remaining_note says why).
+io::LiveDecision liveDecision(const mission::Config& config,
+                              const std::vector<Eigen::Vector2d>& polygon_m, const VoxelGrid& map,
+                              const mission::VehicleState& state, const nlohmann::json& reply,
+                              const std::vector<mission::RankedCandidate>& chosen,
+                              std::vector<mission::CandidateSummary> valid);
+
+// The live report (`--report DIR` of session, integrate and next): appends `new_frames` (sensor
+// origins) to DIR/frames.csv, writes the newest decision when given, then DIR/report.html and
+// report_data.js around `map` (named `map_name` on the page).
+io::ReportWritten writeLiveReport(const std::string& dir, const VoxelGrid& map,
+                                  const std::string& map_name, const mission::Config& config,
+                                  const std::vector<Eigen::Vector3d>& new_frames,
+                                  const io::LiveDecision* decision = nullptr);
+
+// "vantage: warning: ..." on stderr when a report has no 3-D view (libjs-three missing).
+void warnReport(const io::ReportWritten& report);
 
 }  // namespace vantage::cli

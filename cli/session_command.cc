@@ -1,5 +1,6 @@
 // `vantage session`: the map kept in memory, JSON lines on stdin/stdout (docs/session.md).
 
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -27,9 +28,10 @@ void reply(const nlohmann::json& j) {
 
 Command addSessionCommand(CLI::App& app) {
   struct Flags {
-    std::string map, mission_file;
+    std::string map, mission_file, report;
     int threads = 0;
     double wait_s = 0.0;
+    double report_every_s = 2.0;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* sub = app.add_subcommand(
@@ -59,6 +61,17 @@ Command addSessionCommand(CLI::App& app) {
                   "seconds to wait for another writer (integrate, session) to release the map "
                   "(default 0: fail at once, naming its pid)")
       ->check(CLI::Range(0.0, 86400.0));
+  sub->add_option(
+      "--report", flags->report,
+      "live report folder: report.html (the map, the frames' sensor origins, the newest "
+      "decision's candidates and remaining mission) rewritten after every decision and "
+      "batch of frames; an open page reloads it (docs/report.md)");
+  sub->add_option(
+         "--report-every-s", flags->report_every_s,
+         "with --report: a batch of frames ends when this many seconds passed since the last "
+         "report (and at every next, quit and the end of input)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
   Command command;
   command.app = sub;
   command.run = [flags]() {
@@ -72,7 +85,31 @@ Command addSessionCommand(CLI::App& app) {
     MapUpdater updater(map.options(), config.camera);
     long frames = 0;      // integrated into the map in memory
     long saved = 0;       // of which in the checkpoint on disk
-    reply({{"type", "ready"}, {"map", io::mapStem(flags->map)}, {"resumed", !created}});
+    // The live report (--report): the frames' sensor origins not yet in it, and when it was
+    // written.
+    std::vector<Eigen::Vector3d> unreported;
+    std::chrono::steady_clock::time_point last_report{};  // long ago: the first frame is reported
+    auto report =
+        [&](const io::LiveDecision* decision) -> std::string {  // "" or a warning for the reply
+      if (flags->report.empty()) return "";
+      try {
+        const io::ReportWritten page = writeLiveReport(flags->report, map, io::mapStem(flags->map),
+                                                       config, unreported, decision);
+        unreported.clear();
+        last_report = std::chrono::steady_clock::now();
+        return page.warning;
+      } catch (const Error& e) {
+        return std::string("the live report was not written: ") + e.what();
+      }
+    };
+    auto due = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_report)
+                 .count() >= flags->report_every_s;
+    };
+    nlohmann::json ready = {
+        {"type", "ready"}, {"map", io::mapStem(flags->map)}, {"resumed", !created}};
+    if (const std::string warning = report(nullptr); !warning.empty()) ready["warning"] = warning;
+    reply(ready);
     std::string line;
     bool too_long = false;
     while (readSessionLine(std::cin, line, too_long)) {
@@ -86,6 +123,7 @@ Command addSessionCommand(CLI::App& app) {
         const SessionRequest req = parseSessionRequest(line);
         switch (req.type) {
           case SessionRequest::Type::Quit:
+            if (!unreported.empty()) report(nullptr);
             reply({{"type", "bye"}, {"frames", frames}});
             return 0;
           case SessionRequest::Type::Frame:
@@ -113,15 +151,28 @@ Command addSessionCommand(CLI::App& app) {
                                " frames until a checkpoint succeeds)");
             }
             saved = frames;
+            if (!flags->report.empty()) unreported.push_back(f.origin_m());
+            if (!flags->report.empty() && due()) {
+              const std::string report_warning = report(nullptr);
+              warning += (warning.empty() || report_warning.empty() ? "" : "; ") + report_warning;
+            }
             nlohmann::json ack = {{"type", "ack"}, {"frames", frames}};
             if (!warning.empty()) ack["warning"] = warning;
             reply(ack);
             break;
           }
           case SessionRequest::Type::Next: {
-            nlohmann::json out =
-                decideJson(config, setup.polygon_m, map, req.state, req.count, nullptr, flags->threads);
+            std::vector<mission::RankedCandidate> chosen;
+            std::vector<mission::CandidateSummary> valid;
+            nlohmann::json out = decideJson(config, setup.polygon_m, map, req.state, req.count,
+                                            &chosen, flags->threads, &valid);
             out["type"] = "next";
+            if (!flags->report.empty()) {
+              const io::LiveDecision live =
+                  liveDecision(config, setup.polygon_m, map, req.state, out, chosen, valid);
+              if (const std::string warning = report(&live); !warning.empty())
+                out["warning"] = warning;
+            }
             reply(out);
             break;
           }
@@ -130,6 +181,7 @@ Command addSessionCommand(CLI::App& app) {
         reply(errorReply(e.what()));
       }
     }
+    if (!unreported.empty()) report(nullptr);
     return 0;  // end of input
   };
   return command;

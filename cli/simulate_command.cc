@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/replan_support.h"
 #include "cli/sim_setup.h"
 #include "cli/simulation_run.h"
 
@@ -22,13 +23,15 @@ Command addSimulateCommand(CLI::App& app) {
   addSimFlags(sub, *args, true);
   sub->add_flag("--quiet,-q", *quiet, "No progress display");
   sub->footer(
-      "Writes to --out: run.yaml, metrics.csv/.json, trajectory.csv, viewpoints.csv, summary.json,\n"
-      "map.vmap (the full map state; map.ot and map.bt open in octovis), SVG plots, and the mission\n"
-      "in every export format under mission/. Example:\n"
+      "Writes to --out: run.yaml, metrics.csv/.json, trajectory.csv, viewpoints.csv,\n"
+      "summary.json, map.vmap (the full map state; map.ot and map.bt open in octovis), SVG\n"
+      "plots, candidates.csv, report.html (the page with the 3-D view: open it in a browser)\n"
+      "and the mission in every export format under mission/ (with plan.json). Example:\n"
       "  vantage simulate --scene gz_house_1 --views 20 --out out/house");
   return {sub, [args, quiet] {
             const SimulationOutcome r = runSimulation(*args, !*quiet);
             printSummary(r, std::cout);
+            warnReport(r.report);
             return 0;
           }};
 }

@@ -14,6 +14,7 @@
 #include "io/export_all.h"
 #include "io/map_io.h"
 #include "io/output_folder.h"
+#include "io/plan_io.h"
 #include "io/report.h"
 #include "io/sim_sensor.h"
 #include "io/visible_surface.h"
@@ -53,7 +54,8 @@ void printProgress(const mission::Progress& p, const std::string& label, bool tt
 SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& scene,
                                 const std::string& out_dir, int threads, bool progress,
                                 const std::string& label,
-                                const std::function<void(const mission::Progress&)>& on_view) {
+                                const std::function<void(const mission::Progress&)>& on_view,
+                                bool report) {
   io::SimulatedSensor sensor(scene.mesh, config.camera, config.mission.seed);
   io::checkStartOutsideScene(sensor.renderer(), config.mission.start_m);
   io::OutputFolder folder(out_dir);  // the whole set at the end, or the previous one
@@ -94,6 +96,17 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
       throw InputError(bt + ": cannot write");
   }
   io::exportAll(out.result.plan, dir + "/mission", io::Firmware::Px4);
+  io::savePlan(out.result.plan, dir + "/mission");  // for export --plan and the report
+  io::writeFileAtomic(dir + "/candidates.csv",
+                      io::candidatesCsv(io::missionCandidates(out.result)));
+  if (report) {
+    io::ReportOptions page;
+    page.map = &explorer.map();
+    page.map_name = "map.vmap";
+    page.shown_dir = out_dir;
+    out.report = io::writeReport(dir, page);
+    out.report.html_path = out_dir + "/report.html";
+  }
   folder.commit();
   return out;
 }
@@ -131,6 +144,8 @@ void printSummary(const SimulationOutcome& o, std::ostream& out) {
     out << line;
   }
   out << "outputs: " << o.out_dir << "/ (summary.json, metrics.csv, plots *.svg, mission/)\n";
+  if (!o.report.kind.empty())
+    out << "report: " << o.report.html_path << " (open it in a browser)\n";
 }
 
 }  // namespace vantage::cli

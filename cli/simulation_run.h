@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/sim_setup.h"
+#include "io/report_html.h"
 #include "mission/explorer.h"
 
 namespace vantage::cli {
@@ -15,6 +16,7 @@ struct SimulationOutcome {
   mission::MissionResult result;
   double min_clearance_to_mesh_m = 0;
   std::string out_dir;
+  io::ReportWritten report;  // report.html (kind empty when none was written)
 };
 
 // Loads the scene, runs the mission and writes every output into args.out. With `progress`, a
@@ -27,10 +29,13 @@ SimulationOutcome runSimulation(const SimArgs& args, bool progress);
 void printProgress(const mission::Progress& p, const std::string& label, bool tty);
 // Runs with an explicit configuration (compare: one start and method of the protocol).
 // `on_view` (optional) is called after every viewpoint, from the thread that runs the mission.
+// `report`: write report.html into the folder too (compare's runs do without: `vantage report`
+// draws one on demand).
 SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& scene,
                                 const std::string& out_dir, int threads, bool progress,
                                 const std::string& label = "",
-                                const std::function<void(const mission::Progress&)>& on_view = {});
+                                const std::function<void(const mission::Progress&)>& on_view = {},
+                                bool report = true);
 
 void printSummary(const SimulationOutcome& outcome, std::ostream& out);
 

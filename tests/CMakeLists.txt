@@ -32,6 +32,18 @@ if(TARGET cli_tests)
   add_dependencies(cli_tests vantage)
 endif()
 
+# report.html in headless Chromium (tests/browser/headless.sh; skipped where none is installed), and
+# the report command. COST: each test runs vantage and Chromium for some seconds: started early.
+add_executable(browser_tests ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.cc)
+target_link_libraries(browser_tests PRIVATE vantage::io nlohmann_json::nlohmann_json PNG::PNG GTest::gtest
+                                            GTest::gtest_main)
+target_compile_definitions(browser_tests PRIVATE
+  VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  VANTAGE_BROWSER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/browser"
+  VANTAGE_BINARY="$<TARGET_FILE:vantage>")
+add_dependencies(browser_tests vantage)
+gtest_discover_tests(browser_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 200 LABELS report)
+
 # The example must keep building and running.
 add_test(NAME example_next_view COMMAND example_next_view)
 
