@@ -161,7 +161,7 @@ Command addBenchCommand(CLI::App& app) {
               c.camera.frame_rate_hz = 4;
               c.gain.evaluation = "checked";  // each decision also exhaustive, timed apart
               const std::string dir = "/tmp/vantage-bench-" + std::to_string(::getpid());
-              const SimulationOutcome o = runSimulation(c, s, dir, 0, false);
+              const SimulationOutcome o = runSimulation(c, s, dir, 0, false, "", {}, false);  // no report.html
               std::vector<double> d, frames, setup, hull, scoring, paths, gains, ranking, exhaustive, gaps;
               int compared = 0, same = 0, rechecked = 0;
               for (const auto& v : o.result.views) {

@@ -222,6 +222,7 @@ nlohmann::json candidateJson(const mission::RankedCandidate& c) {
                {"altitude", c.cost.altitude},
                {"total", c.cost.total}};
   j["utility"] = c.utility;
+  j["gain_exact"] = c.gain_exact;  // false: gain.evaluation's screen estimate (not choosable)
   j["return_time_s"] = c.return_time_s;
   return j;
 }

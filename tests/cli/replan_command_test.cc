@@ -433,6 +433,21 @@ TEST(Replanning, RenderIntegrateNextEndToEnd) {
   EXPECT_GT(j.at("t_critical_s").get<double>(), 30.0);
   EXPECT_FALSE(j.at("time_cost_active").get<bool>());
   EXPECT_LT(j.at("decision_wall_s").get<double>(), 5.0);
+  EXPECT_TRUE(v.at("gain_exact").get<bool>());
+  // Every valid view: the exact gains first (gain.evaluation screened re-checks the 12 best
+  // screened utilities and the 3 largest screened gains), then the screen's estimates.
+  const Outcome all = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir +
+                                     "/state.json --count 1000",
+                                 false);
+  ASSERT_EQ(all.code, 0) << all.out;
+  const nlohmann::json every = nlohmann::json::parse(all.out).at("views");
+  ASSERT_GT(every.size(), 15u);
+  std::size_t exact = 0;
+  while (exact < every.size() && every[exact].at("gain_exact").get<bool>()) ++exact;
+  EXPECT_GE(exact, 12u);
+  EXPECT_LE(exact, 15u);
+  for (std::size_t i = exact; i < every.size(); ++i) EXPECT_FALSE(every[i].at("gain_exact").get<bool>()) << i;
+  EXPECT_EQ(every[0].at("pose"), v.at("pose"));
   // The remaining mission: from the vehicle, the two views, then home and land.
   const nlohmann::json rest = loadJson(dir + "/rest/plan.json");
   const auto& wps = rest.at("waypoints");
