@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -501,18 +500,16 @@ void addCsvTable(Page& p, const std::string& title, const std::string& path,
   p.data["tables"].push_back(t);
 }
 
-// The map to draw (ReportOptions::map): options.map, else DIR/map.vmap loaded into `loaded`, else
-// nullptr.
-const VoxelGrid* mapFor(const std::string& dir, const ReportOptions& options,
-                        std::optional<VoxelGrid>& loaded, std::string& name) {
+// Draws the map (ReportOptions::map, else DIR/map.vmap), or says `missing` where it would be.
+void addMapOf(Page& p, const std::string& dir, const ReportOptions& options, const mission::Config& config,
+              const std::string& missing) {
   if (options.map) {
-    name = options.map_name.empty() ? "the map" : options.map_name;
-    return options.map;
+    addMap(p, *options.map, options.map_name.empty() ? "the map" : options.map_name, config, options);
+  } else if (isFile(join(dir, "map.vmap"))) {
+    addMap(p, loadMap(join(dir, "map")), "map.vmap", config, options);
+  } else {
+    addNoMap(p, missing);
   }
-  if (!isFile(join(dir, "map.vmap"))) return nullptr;
-  loaded.emplace(loadMap(join(dir, "map")));
-  name = "map.vmap";
-  return &*loaded;
 }
 
 // --- the kinds of folder --------------------------------------------------------------------
@@ -547,12 +544,7 @@ void buildSimulate(Page& p, const std::string& dir, const ReportOptions& options
 
   addBox(p, config.mission.box);
   p.data["home_m"] = point(config.mission.start_m);
-  std::optional<VoxelGrid> loaded;
-  std::string map_name;
-  if (const VoxelGrid* map = mapFor(dir, options, loaded, map_name))
-    addMap(p, *map, map_name, config, options);
-  else
-    addNoMap(p, join(dir, "map.vmap") + " is missing");
+  addMapOf(p, dir, options, config, join(dir, "map.vmap") + " is missing");
 
   const std::string trajectory = join(dir, "trajectory.csv");
   if (!isFile(trajectory)) throw InputError(trajectory + ": missing: the flown path of the run");
@@ -589,12 +581,7 @@ void buildPlan(Page& p, const std::string& dir, const ReportOptions& options) {
   addBox(p, config.mission.box);
   p.data["home_m"] = point(plan.start_m);
   addPlan(p, plan, "plan.json");
-  std::optional<VoxelGrid> loaded;
-  std::string map_name;
-  if (const VoxelGrid* map = mapFor(dir, options, loaded, map_name))
-    addMap(p, *map, map_name, config, options);
-  else
-    addNoMap(p, "the folder holds no map (vantage report DIR --map MAP draws one)");
+  addMapOf(p, dir, options, config, "the folder holds no map (vantage report DIR --map MAP draws one)");
   const std::string cands = join(dir, "candidates.csv");
   if (isFile(cands)) {
     const std::vector<DecisionCandidates> d = readCandidates(cands);
@@ -648,12 +635,7 @@ void buildLive(Page& p, const std::string& dir, const ReportOptions& options) {
     addPlan(p, plan, "plan.json (the remaining mission)");
     addPlanSummary(p, plan);
   }
-  std::optional<VoxelGrid> loaded;
-  std::string map_name;
-  if (const VoxelGrid* map = mapFor(dir, options, loaded, map_name))
-    addMap(p, *map, map_name, config, options);
-  else
-    addNoMap(p, "no map was given (vantage report DIR --map MAP draws one)");
+  addMapOf(p, dir, options, config, "no map was given (vantage report DIR --map MAP draws one)");
   const std::string cands = join(dir, "candidates.csv");
   if (isFile(cands)) addDecisions(p, readCandidates(cands), "decision ");
 }
@@ -752,12 +734,12 @@ void buildCompare(Page& p, const std::string& dir, const ReportOptions& options)
       if (!map_drawn) {
         const mission::Config config = readRunConfig(run);
         addBox(p, config.mission.box);
-        std::optional<VoxelGrid> loaded;
-        std::string map_name;
-        if (const VoxelGrid* map = mapFor(run, options, loaded, map_name)) {
-          addMap(p, *map,
-                 "runs/" + methods[m] + "/start_" + std::to_string(k) + "/map.vmap (for context)",
-                 config, options);
+        const std::string name = "runs/" + methods[m] + "/start_" + std::to_string(k) + "/map.vmap (for context)";
+        if (options.map) {
+          addMap(p, *options.map, name, config, options);
+          map_drawn = true;
+        } else if (isFile(join(run, "map.vmap"))) {
+          addMap(p, loadMap(join(run, "map")), name, config, options);
           map_drawn = true;
         }
       }
