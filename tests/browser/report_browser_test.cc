@@ -112,24 +112,37 @@ int surfaceVoxels(const std::string& map_path) {
   return n;
 }
 
-class ReportBrowserTest : public ::testing::Test {
+// A fresh folder per test under the system's temporary directory, removed afterwards.
+class TempFolderTest : public ::testing::Test {
  protected:
+  explicit TempFolderTest(std::string prefix) : prefix_(std::move(prefix)) {}
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("vantage_browser_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() / (prefix_ + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+
+ private:
+  std::string prefix_;
+};
+
+class ReportBrowserTest : public TempFolderTest {
+ protected:
+  ReportBrowserTest() : TempFolderTest("vantage_browser_") {}
+  void SetUp() override {
+    TempFolderTest::SetUp();
     const Shell probe = shell(script() + " check");
     if (probe.code == kNoBrowser)
       GTEST_SKIP() << "no Chromium installed (apt-get install chromium, or make deps): "
                    << probe.out;
     ASSERT_EQ(probe.code, 0) << probe.out;
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   static std::string script() { return std::string(VANTAGE_BROWSER_DIR) + "/headless.sh"; }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   // The attributes of #vantage-status after the page ran (with `png`, a screenshot of the same
   // load is written there).
@@ -180,7 +193,6 @@ class ReportBrowserTest : public ::testing::Test {
     return {static_cast<double>(blue) / static_cast<double>(pixels), distinct};
   }
 
-  fs::path dir_;
   std::string dom_;
 };
 
@@ -337,18 +349,9 @@ TEST_F(ReportBrowserTest, AnOpenLivePageShowsTheNewestDecision) {
 
 // The commands around the page, without a browser: `vantage report`'s exit codes and messages,
 // and the files simulate and the live --report folders hold for it.
-class ReportCommand : public ::testing::Test {
+class ReportCommand : public TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("vantage_report_cmd_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  ReportCommand() : TempFolderTest("vantage_report_cmd_") {}
 };
 
 TEST_F(ReportCommand, BadFoldersAndFlagsAreRefusedWithTheRule) {
