@@ -483,10 +483,12 @@ struct Explorer::Impl {
   // Utilities of the valid candidates: the baselines' normalised gain (MODEL 9), or Eq. (4) with
   // the balance of GainOptions::balance.
   void rank(std::vector<Scored>& cands) const {
+    // The largest gain over the exact ones (the screen's estimates only while none is exact).
+    const bool exact = anyExact(cands);
     if (gain_model->isBaseline()) {  // MODEL 9: gain normalised over the candidates, no cost
       double best_gain = 0;
       for (const auto& c : cands)
-        if (c.valid && (c.gain_exact || !anyExact(cands))) best_gain = std::max(best_gain, c.gain);
+        if (c.valid && (c.gain_exact || !exact)) best_gain = std::max(best_gain, c.gain);
       for (auto& c : cands) {
         if (!c.valid) continue;
         c.cost = CostBreakdown{};
@@ -502,8 +504,6 @@ struct Explorer::Impl {
     // per_decision (docs/model.md 20): every term in shares of this decision's own range, the
     // gain of the best candidate, the longest path, half a turn, so that neither the building's
     // size nor the gain's units set the balance; the time terms in units of w_d times that path.
-    // I_max over the exact gains (the screen's estimates only while none is exact).
-    const bool exact = anyExact(cands);
     double best_gain = 0, longest_m = config.gain.frame_spacing_m;
     for (const auto& c : cands) {
       if (!c.valid) continue;

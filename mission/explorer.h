@@ -41,7 +41,7 @@ const char* returnTriggerName(ReturnTrigger trigger);
 // Where a decision's time went (wall seconds of each stage; the parallel stage's path and gain
 // work as CPU seconds summed over the scoring threads).
 struct DecisionTiming {
-  double setup_s = 0;       // clearance field and planner, the return from the vehicle
+  double setup_s = 0;       // clearance field and planner, the return from the vehicle, the free-space fields
   double hull_s = 0;        // the alpha wrap (on a second thread beside the setup when there is one)
   double score_s = 0;       // the parallel scoring of every candidate (wall)
   double paths_cpu_s = 0;   // of which planning paths and returns (CPU over the threads)
