@@ -142,6 +142,13 @@ TEST(ConfigIo, WrongGainModelListsTheValidNames) {
             "average_entropy");
 }
 
+TEST(ConfigIo, WrongEvaluationListsTheValidNames) {
+  EXPECT_EQ(errorOf("gain:\n  evaluation: fast\n"),
+            "m.yaml:2: gain.evaluation = \"fast\": must be one of screened, exhaustive, checked");
+  EXPECT_EQ(errorOf("gain:\n  screen_ray_stride: 0\n"),
+            "m.yaml:2: gain.screen_ray_stride = 0: must be in [1, 4096]");
+}
+
 TEST(ConfigIo, ValidationWithoutAFileHasNoPrefix) {
   mission::Config c;
   c.mission.time_limit_s = -1;
