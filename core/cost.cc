@@ -49,6 +49,7 @@ CostBreakdown computeCost(const CostOptions& o, const CostInputs& in) {
     c.start_distance =
         w(o.start_distance_weight_min_per_m, o.start_distance_weight_max_per_m) * in.distance_to_start_m;
     c.altitude = w(o.altitude_weight_min_per_m, o.altitude_weight_max_per_m) * in.altitude_m;
+    c.ramp_progress = w(0.0, 1.0);
   }
   c.total = c.distance + c.turn + c.obstacle_below + c.start_distance + c.altitude;
   return c;

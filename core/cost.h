@@ -44,6 +44,9 @@ struct CostInputs {
 
 struct CostBreakdown {
   double distance = 0, turn = 0, obstacle_below = 0, start_distance = 0, altitude = 0, total = 0;
+  // How far the dynamic weights are along their ramp: 0 at its start, 1 at its end (0 while
+  // T(t) = 0); the time terms of cost.time_terms "shares" enter in this proportion.
+  double ramp_progress = 0;
 };
 
 // Eq. (17): w_d d + w_theta theta + T(t) [f(t) + d_start(t) + z(t)].

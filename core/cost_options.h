@@ -24,6 +24,10 @@ struct CostOptions {
   // and the straight line on to the candidate, the turn Fig. 8's direction changes measure
   // (docs/model.md 20); false: only the turns along the path (MODEL 6).
   bool turn_includes_view_legs = true;
+  // How the time terms of Eq. (17) enter gain.balance per_decision (docs/model.md 24): "shares"
+  // (each its share of the largest among the decision's candidates, times w(t) / w_max) or
+  // "distance_units" (in units of w_d times the longest path, Table 1's ratio to w_d).
+  std::string time_terms = "shares";
 
   void validate() const {
     requireWeight("cost.distance_weight_per_m", distance_weight_per_m);
@@ -35,6 +39,8 @@ struct CostOptions {
     requireOpenRange("cost.ramp_start_fraction", ramp_start_fraction, 0.0, 1.0);
     if (weight_ramp != "remaining_time" && weight_ramp != "time_limit")
       failOption("cost.weight_ramp", weight_ramp, "must be one of remaining_time, time_limit");
+    if (time_terms != "shares" && time_terms != "distance_units")
+      failOption("cost.time_terms", time_terms, "must be one of shares, distance_units");
   }
 
   template <class V>
@@ -60,6 +66,9 @@ struct CostOptions {
     v("weight_ramp", weight_ramp,
       "remaining_time: dynamic weights ramp from w_min at t_critical to w_max at t_max - reserve_s; "
       "time_limit: Eq. (18) as printed");
+    v("time_terms", time_terms,
+      "with gain.balance per_decision: shares (each time term its share of the largest among the "
+      "candidates, times w(t) / w_max) or distance_units (in units of w_d times the longest path)");
   }
 
   // The largest weight validate() takes (Table 1's largest is 3e4): far beyond it, a wrong unit.

@@ -104,9 +104,21 @@ struct Scored {
   CostBreakdown cost;
   double utility = -std::numeric_limits<double>::infinity();
   double return_time_s = 0; // from the candidate
+  double distance_to_start_m = 0, altitude_m = 0;  // the time terms' lengths (0 for the start)
   int frames = 0;           // predicted frames of its path (MODEL 6)
   bool gain_exact = false;  // gain over every frame and ray (else the screen's estimate)
 };
+
+// `path` without its final vertical descent (the return's landing), if it ends with one.
+geometry::Path withoutDescent(geometry::Path path) {
+  auto& p = path.points_m;
+  while (p.size() >= 2) {
+    const Eigen::Vector3d leg = p.back() - p[p.size() - 2];
+    if (leg.head<2>().norm() > 1e-9 || leg.z() >= 0) break;
+    p.pop_back();
+  }
+  return path;
+}
 
 // Poses every `spacing_m` along `path` and at its end, yaw towards the axis, fixed pitch.
 void predictedViews(const geometry::Path& path, double spacing_m, const Eigen::Vector2d& axis_xy,
@@ -347,9 +359,14 @@ struct Explorer::Impl {
       return;
     }
     c.path = pr.path;
-    c.path_length_m = c.path.lengthM();
-    c.max_turn_rad = c.path.maxDirectionChangeRad(direction);
-    const Eigen::Vector3d to_candidate = c.pose.position_m - position_m;
+    // The start's d and theta are those of the return to above it (docs/model.md 24): the
+    // descent that ends it ends every mission, whichever candidate wins, and no other
+    // candidate's cost counts it.
+    const geometry::Path costed = c.is_home ? withoutDescent(c.path) : c.path;
+    c.path_length_m = costed.lengthM();
+    c.max_turn_rad = costed.maxDirectionChangeRad(direction);
+    const Eigen::Vector3d to_candidate =
+        (costed.points_m.empty() ? c.pose.position_m : costed.points_m.back()) - position_m;
     if (config.cost.turn_includes_view_legs && leg_direction.norm() > 0 && to_candidate.norm() > 1e-9)
       c.max_turn_rad = std::max(c.max_turn_rad, geometry::angleBetweenRad(leg_direction, to_candidate));
     if (!c.is_home) {
@@ -376,8 +393,8 @@ struct Explorer::Impl {
     in.max_turn_rad = c.max_turn_rad;
     const Eigen::Vector3d& p = c.pose.position_m;
     in.obstacle_below = !c.is_home && occupiedBelow(grid, p);
-    in.distance_to_start_m = c.is_home ? 0.0 : (p - home_m).norm();
-    in.altitude_m = c.is_home ? 0.0 : p.z();
+    in.distance_to_start_m = c.distance_to_start_m = c.is_home ? 0.0 : (p - home_m).norm();
+    in.altitude_m = c.altitude_m = c.is_home ? 0.0 : p.z();
     in.t_s = t_s;
     in.ramp = ramp;
     in.time_cost_active = time_cost_active;
@@ -503,20 +520,36 @@ struct Explorer::Impl {
     }
     // per_decision (docs/model.md 20): every term in shares of this decision's own range, the
     // gain of the best candidate, the longest path, half a turn, so that neither the building's
-    // size nor the gain's units set the balance; the time terms in units of w_d times that path.
-    double best_gain = 0, longest_m = config.gain.frame_spacing_m;
+    // size nor the gain's units set the balance. The time terms (docs/model.md 24): with
+    // time_terms "shares" each is its share of the largest among the candidates (the obstacle
+    // term is 0 or 1) times w(t) / w_max, all times the ramp's progress (0 at t_critical, 1 at
+    // the latest landing), so that they grow from 0 with the elapsed time; with
+    // "distance_units" in units of w_d times the longest path, from w_min on.
+    double best_gain = 0, longest_m = config.gain.frame_spacing_m, farthest_m = 0, highest_m = 0;
     for (const auto& c : cands) {
       if (!c.valid) continue;
       if (c.gain_exact || !exact) best_gain = std::max(best_gain, c.gain);
       longest_m = std::max(longest_m, c.path_length_m);
+      farthest_m = std::max(farthest_m, c.distance_to_start_m);
+      highest_m = std::max(highest_m, c.altitude_m);
     }
-    const double time_unit = config.cost.distance_weight_per_m * longest_m;
+    const CostOptions& co = config.cost;
+    auto share = [](double term, double weight_max, double largest) {
+      return weight_max > 0 && largest > 0 ? term / (weight_max * largest) : 0.0;
+    };
+    const double time_unit = co.distance_weight_per_m * longest_m;
     for (auto& c : cands) {
       if (!c.valid) continue;
       const double gain = best_gain > 0 ? c.gain / best_gain : 0.0;
       const CostBreakdown& k = c.cost;
-      c.utility = gain - c.path_length_m / longest_m - c.max_turn_rad / kPi -
-                  (time_unit > 0 ? (k.obstacle_below + k.start_distance + k.altitude) / time_unit : 0.0);
+      double time_terms = 0;
+      if (co.time_terms == "shares")
+        time_terms = k.ramp_progress * (share(k.obstacle_below, co.obstacle_below_weight_max, 1.0) +
+                                        share(k.start_distance, co.start_distance_weight_max_per_m, farthest_m) +
+                                        share(k.altitude, co.altitude_weight_max_per_m, highest_m));
+      else if (time_unit > 0)
+        time_terms = (k.obstacle_below + k.start_distance + k.altitude) / time_unit;
+      c.utility = gain - c.path_length_m / longest_m - c.max_turn_rad / kPi - time_terms;
     }
   }
 

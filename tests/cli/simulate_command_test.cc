@@ -1,6 +1,7 @@
 // vantage simulate and compare end to end on a bundled scene, at low resolution so they run fast.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -170,6 +171,37 @@ TEST(SimulateCommand, TheTimeCostEngagesAndTheStartIsChosen) {
   EXPECT_TRUE(at_a_view) << t_critical;
   // The landing comes after the return from there: at least the distance to the start at 1 m/s.
   EXPECT_GT(a.at("landing_time_s").get<double>(), t_critical);
+  // From t_critical on the views come nearer the start and lower (MODEL 6, docs/model.md 24). The
+  // measure: the least-squares slope over mission time of the distance to the start (the first
+  // row of trajectory.csv) and of the altitude, over the view at t_critical and the views after
+  // it, is negative; and the last view is nearer and lower than the one at t_critical.
+  const auto header = m[0];
+  auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t ct = column("mission_time_s"), cx = column("x_m"), cy = column("y_m"), cz = column("z_m");
+  ASSERT_LT(cz, header.size());
+  const auto traj = csv(on + "/trajectory.csv");
+  const std::array<double, 3> start{num(traj[1][1]), num(traj[1][2]), num(traj[1][3])};
+  std::vector<double> t, from_start, altitude;
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    if (num(m[i][ct]) < t_critical - 1e-3) continue;
+    t.push_back(num(m[i][ct]));
+    from_start.push_back(std::hypot(num(m[i][cx]) - start[0], num(m[i][cy]) - start[1], num(m[i][cz]) - start[2]));
+    altitude.push_back(num(m[i][cz]));
+  }
+  ASSERT_GE(t.size(), 3u) << "views from t_critical on";
+  auto slope = [&](const std::vector<double>& y) {
+    double mt = 0, my = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) mt += t[i] / t.size(), my += y[i] / t.size();
+    double num_ = 0, den = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) num_ += (t[i] - mt) * (y[i] - my), den += (t[i] - mt) * (t[i] - mt);
+    return num_ / den;
+  };
+  EXPECT_LT(slope(from_start), 0.0);
+  EXPECT_LT(slope(altitude), 0.0);
+  EXPECT_LT(from_start.back(), from_start.front());
+  EXPECT_LT(altitude.back(), altitude.front());
 
   EXPECT_EQ(b.at("return_trigger"), "guarantee") << b.dump();
   EXPECT_DOUBLE_EQ(b.at("t_critical_s").get<double>(), limit_s);

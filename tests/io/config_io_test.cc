@@ -147,6 +147,8 @@ TEST(ConfigIo, WrongEvaluationListsTheValidNames) {
             "m.yaml:2: gain.evaluation = \"fast\": must be one of screened, exhaustive, checked");
   EXPECT_EQ(errorOf("gain:\n  screen_ray_stride: 0\n"),
             "m.yaml:2: gain.screen_ray_stride = 0: must be in [1, 4096]");
+  EXPECT_EQ(errorOf("cost:\n  time_terms: table\n"),
+            "m.yaml:2: cost.time_terms = \"table\": must be one of shares, distance_units");
 }
 
 TEST(ConfigIo, ValidationWithoutAFileHasNoPrefix) {

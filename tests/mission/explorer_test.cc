@@ -56,6 +56,21 @@ Config smallConfig() {
   return c;
 }
 
+// An L of two blocks, 24 m and 10 m long, 6 and 9 m high, the start south-west of it.
+SyntheticScene lBlock() {
+  SyntheticScene s;
+  s.solids.push_back(Box{Eigen::Vector3d(-12, -4, 0), Eigen::Vector3d(12, 4, 6)});
+  s.solids.push_back(Box{Eigen::Vector3d(6, 4, 0), Eigen::Vector3d(12, 14, 9)});
+  return s;
+}
+
+Config lBlockConfig() {
+  Config c = smallConfig();
+  c.mission.box = Box{Eigen::Vector3d(-14, -6, 0), Eigen::Vector3d(14, 16, 11)};
+  c.mission.start_m = Eigen::Vector3d(-10, -11, 0);
+  return c;
+}
+
 TEST(Explorer, ShortMissionReducesUncertaintyAndStaysClear) {
   const Config c = smallConfig();
   SyntheticSensor sensor(building(), c.camera);
@@ -441,26 +456,39 @@ TEST(Explorer, ShortTimeLimitReturnsHomeBeforeTheLimit) {
 
 // T(t) latches at t_critical = t_max - t_return - t_reserve - t_lead (MODEL 6): the views after
 // it are scored with the time cost, and the mission ends by choosing the start or by the
-// guarantee, on the ground before the limit. Without the time cost the same run never latches.
+// guarantee, on the ground before the limit. Without the time cost the same run never latches
+// and flies other views after t_critical.
 TEST(Explorer, TheTimeCostLatchesWithTheLeadAndTheStartEndsTheMission) {
-  const Config c = timeLimited(150);
-  SyntheticSensor sensor(building(), c.camera);
+  Config c = lBlockConfig();
+  c.mission.max_views = 50;
+  c.mission.time_limit_s = 250;
+  c.mission.reserve_s = 5;
+  SyntheticSensor sensor(lBlock(), c.camera);
   const MissionResult r = Explorer(c, sensor, {}, 2).run();
   ASSERT_EQ(r.status, MissionStatus::ReturnedHome) << r.reason;
   EXPECT_LT(r.t_critical_s, c.mission.time_limit_s - c.mission.reserve_s - c.mission.leadS() + 1e-9);
   EXPECT_TRUE(r.landed);
   EXPECT_LE(r.landing_time_s, c.mission.time_limit_s);
   for (const auto& v : r.views) EXPECT_EQ(v.time_cost_active, v.mission_time_s > r.t_critical_s) << v.view;
-  EXPECT_NE(r.return_trigger, ReturnTrigger::None);
+  EXPECT_EQ(r.return_trigger, ReturnTrigger::HomeCandidate) << r.reason;
 
   Config off = c;
   off.mission.time_cost = false;
-  SyntheticSensor s2(building(), c.camera);
+  SyntheticSensor s2(lBlock(), c.camera);
   const MissionResult q = Explorer(off, s2, {}, 2).run();
   EXPECT_DOUBLE_EQ(q.t_critical_s, c.mission.time_limit_s);
   for (const auto& v : q.views) EXPECT_FALSE(v.time_cost_active);
   EXPECT_EQ(q.return_trigger, ReturnTrigger::Guarantee) << q.reason;
-  EXPECT_GT(q.landing_time_s, r.landing_time_s);  // the lead is flown on
+  // The same views up to t_critical, others after it.
+  bool differ = q.views.size() != r.views.size();
+  for (std::size_t i = 0; i < std::min(q.views.size(), r.views.size()); ++i) {
+    const bool same = (q.views[i].pose.position_m - r.views[i].pose.position_m).norm() < 1e-9;
+    if (r.views[i].mission_time_s <= r.t_critical_s) {
+      EXPECT_TRUE(same) << "view " << i + 1;
+    }
+    differ = differ || !same;
+  }
+  EXPECT_TRUE(differ);
 }
 
 // A map built by hand: free everywhere, walls of occupied voxels around the start up to the
@@ -609,6 +637,56 @@ TEST(Explorer, AWallRevealedOnTheWayHomeIsFlownAround) {
     if (s.t_s <= t_view || s.pose.position_m.z() < c.mission.min_altitude_m) continue;
     EXPECT_GE(distanceToBox(wall, s.pose.position_m), c.candidates.clearance_m - 1e-6)
         << s.pose.position_m.transpose() << " at " << s.t_s << " s";
+  }
+}
+
+
+// MODEL 6 and docs/model.md 24: from t_critical the time terms grow with the elapsed time. On one
+// map and one vehicle position, decided again and again later in the remaining time (a fresh
+// planner each time: the same candidates; the guarantee off so that no candidate drops out), the
+// chosen view comes nearer the start and lower, step by step; without the time cost the choice
+// does not depend on the time at all.
+TEST(Explorer, AsTheTimeRunsOutTheChosenViewIsNearerTheStartAndLower) {
+  for (int seed = 1; seed <= 3; ++seed) {
+    Config c = lBlockConfig();
+    c.mission.max_views = 3 + seed;
+    c.mission.seed = static_cast<std::uint64_t>(seed);
+    SyntheticSensor sensor(lBlock(), c.camera);
+    Explorer flown(c, sensor, {}, 2);
+    const MissionResult m = flown.run();
+    ASSERT_FALSE(m.views.empty()) << m.reason;
+    Config q = c;
+    q.mission.time_limit_s = 300;
+    q.mission.return_guarantee = false;
+    VehicleState state;
+    state.position_m = m.views.back().pose.position_m;
+    const double t_critical = Explorer(q, flown.map(), 2).decideNext(state).t_critical_s;
+    const double landing = q.mission.time_limit_s - q.mission.reserve_s;
+    ASSERT_LT(t_critical, landing);
+    for (const bool time_cost : {true, false}) {
+      q.mission.time_cost = time_cost;
+      std::vector<Eigen::Vector3d> chosen;
+      for (int k = 0; k <= 5; ++k) {
+        state.elapsed_s = t_critical + k / 5.0 * (landing - t_critical);
+        state.time_cost_latched = time_cost;
+        const Decision d = Explorer(q, flown.map(), 2).decideNext(state);
+        ASSERT_EQ(d.status, DecisionStatus::Ok) << d.message;
+        chosen.push_back(d.ranked.front().is_home ? c.mission.start_m : d.ranked.front().pose.position_m);
+      }
+      auto from_start = [&](const Eigen::Vector3d& p) { return (p - c.mission.start_m).norm(); };
+      for (std::size_t k = 1; k < chosen.size(); ++k) {
+        if (time_cost) {
+          EXPECT_LE(from_start(chosen[k]), from_start(chosen[k - 1]) + 1e-9) << "seed " << seed << " step " << k;
+          EXPECT_LE(chosen[k].z(), chosen[k - 1].z() + 1e-9) << "seed " << seed << " step " << k;
+        } else {
+          EXPECT_LT((chosen[k] - chosen[0]).norm(), 1e-9) << "seed " << seed << " step " << k;
+        }
+      }
+      if (time_cost) {  // and the end is not the beginning: at least 5 m nearer and 2 m lower
+        EXPECT_LT(from_start(chosen.back()), from_start(chosen.front()) - 5.0) << "seed " << seed;
+        EXPECT_LT(chosen.back().z(), chosen.front().z() - 2.0) << "seed " << seed;
+      }
+    }
   }
 }
 
