@@ -154,6 +154,7 @@ Command addBenchCommand(CLI::App& app) {
               c.mission.box.max_m = Eigen::Vector3d(centre.x() + 14.5, centre.y() + 16.0, 25.0);
               c.mission.start_m = defaultStart(c.mission.box, c.hull.offset_m);
               c.mission.max_views = args->decisions;
+              c.mission.cruise_speed_mps = mission::MissionOptions::kModelCruiseSpeedMps;
               c.mission.time_cost = false;
               c.mission.return_guarantee = false;
               c.mission.time_limit_s = mission::MissionOptions::kMaxTimeS;  // no limit: the longest allowed

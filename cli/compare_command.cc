@@ -44,7 +44,9 @@ Command addCompareCommand(CLI::App& app) {
             const io::Scene scene = io::loadScene(args->sim.scene, meshPlacement(args->sim.mesh));
             if (const std::string note = placementNote(scene); !note.empty())
               std::fprintf(stderr, "%s\n", note.c_str());
-            mission::Config base = effectiveConfig(args->sim, scene);
+            mission::Config paper;  // MODEL 1's cruise speed unless the mission file sets one
+            paper.mission.cruise_speed_mps = mission::MissionOptions::kModelCruiseSpeedMps;
+            mission::Config base = effectiveConfig(args->sim, scene, paper);
             base.mission.time_cost = false;         // MODEL 10: time-dependent cost off
             base.mission.return_guarantee = false;  // the paper's comparison runs without it
             base.mission.stop_on_nonpositive_utility = false;  // every run flies its N views

@@ -124,6 +124,9 @@ void addSimFlags(CLI::App* sub, SimArgs& a, bool with_method_and_start) {
                                           "average_entropy");
   }
   sub->add_option("--time-limit", a.time_limit_s, "Time limit t_max in seconds (mission.time_limit_s)");
+  sub->add_option("--cruise-speed", a.cruise_speed_mps,
+                  "Cruise speed in m/s, also climb and descent (mission.cruise_speed_mps; default 5, "
+                  "compare: 1, MODEL's)");
   sub->add_option("--views", a.views, "Viewpoint budget (mission.max_views)");
   sub->add_option("--seed", a.seed, "Random seed: the same seed repeats the same run (mission.seed)");
   sub->add_option("--size", a.image_size_px, "Simulated depth image size in pixels (camera.render_image_size_px)");
@@ -157,8 +160,7 @@ std::vector<Eigen::Vector3d> circleStarts(const Box& box, double hull_offset_m, 
   return out;
 }
 
-mission::Config effectiveConfig(const SimArgs& a, const io::Scene& scene) {
-  mission::Config c;
+mission::Config effectiveConfig(const SimArgs& a, const io::Scene& scene, mission::Config c) {
   std::string text;
   const std::string name = a.config_file == "-" ? "<stdin>" : a.config_file;
   bool box_from_file = false, start_from_file = false;
@@ -180,6 +182,7 @@ mission::Config effectiveConfig(const SimArgs& a, const io::Scene& scene) {
     c.mission.start_m = defaultStart(c.mission.box, c.hull.offset_m);
   }
   if (a.time_limit_s) c.mission.time_limit_s = *a.time_limit_s;
+  if (a.cruise_speed_mps) c.mission.cruise_speed_mps = *a.cruise_speed_mps;
   if (a.views) c.mission.max_views = *a.views;
   if (a.method) c.gain.model = *a.method;
   if (a.seed) c.mission.seed = *a.seed;

@@ -34,6 +34,7 @@ struct SimArgs {
   std::vector<double> box;  // xmin,ymin,zmin,xmax,ymax,zmax
   std::vector<double> start;  // x,y
   std::optional<double> time_limit_s;
+  std::optional<double> cruise_speed_mps;
   std::optional<int> views;
   std::optional<std::string> method;
   std::optional<std::uint64_t> seed;
@@ -51,10 +52,10 @@ struct SimArgs {
 // Registers the flags shared by simulate and compare on `sub`.
 void addSimFlags(CLI::App* sub, SimArgs& args, bool with_method_and_start);
 
-// The effective configuration: defaults, then --config, then the flags; the box defaults to the
+// The effective configuration: `defaults`, then --config, then the flags; the box defaults to the
 // scene's (bundled suggestion, else mesh bounds + 2 m on every side and above) and the start to
 // defaultStart(). Validated (ConfigError).
-mission::Config effectiveConfig(const SimArgs& args, const io::Scene& scene);
+mission::Config effectiveConfig(const SimArgs& args, const io::Scene& scene, mission::Config defaults = {});
 
 // The documented default start: on the ground, south of the box centre, one hull offset outside
 // the box: (centre x, min y - hull offset, 0).

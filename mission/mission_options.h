@@ -16,7 +16,10 @@ struct MissionOptions {
   Eigen::Vector3d start_m{0.0, -23.0, 0.0};  // ground point outside the box
   double time_limit_s = 1200.0;
   int max_views = 40;                     // viewpoint budget (paper 4.1)
-  double cruise_speed_mps = 1.0;          // v (MODEL 1, Decision)
+  // v: 5 m/s, QGroundControl's default flight speed of a multirotor (`hoverSpeed` 5 in the plans
+  // it writes, tests/data/formats/qgc); MODEL 1's 1 m/s (the paper gives none) is
+  // kModelCruiseSpeedMps, which compare and bench use (docs/model.md 25).
+  double cruise_speed_mps = 5.0;
   double hover_per_view_s = 0.0;          // added to the mission clock at each viewpoint
   double takeoff_altitude_m = 0.0;        // 0: climb to the first candidate's height
   bool return_guarantee = true;           // MODEL 6 Decision: drop candidates that break t_max
@@ -33,6 +36,7 @@ struct MissionOptions {
   std::uint64_t seed = 1;                 // makes every run repeatable
 
   // Upper bounds of validate(): far beyond any real mission, they catch a wrong unit or a typo.
+  static constexpr double kModelCruiseSpeedMps = 1.0;  // MODEL 1's v (a Decision: the paper gives none)
   static constexpr double kMaxTimeS = 86400.0;     // a day: time_limit_s, reserve_s
   static constexpr double kMaxHeightM = 10000.0;   // above home: altitudes, take-off, area heights
   static constexpr double kMaxStartM = 100000.0;   // |start_m| per axis: a local frame, not UTM
@@ -82,7 +86,8 @@ struct MissionOptions {
       "box, else this default");
     v("time_limit_s", time_limit_s, "t_max: the vehicle must be home by then");
     v("max_views", max_views, "viewpoint budget");
-    v("cruise_speed_mps", cruise_speed_mps, "v, cruise speed (also climb and descent)");
+    v("cruise_speed_mps", cruise_speed_mps,
+      "v, cruise speed, also climb and descent (5: QGroundControl's multirotor default; MODEL's is 1)");
     v("hover_per_view_s", hover_per_view_s, "hover time added at each viewpoint");
     v("takeoff_altitude_m", takeoff_altitude_m, "vertical take-off height; 0 = first view's height");
     v("return_guarantee", return_guarantee, "drop candidates from which home is out of time");

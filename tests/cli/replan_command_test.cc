@@ -84,7 +84,8 @@ TEST(PlanCommand, DefaultsPlanAsTheyAreWithEveryExport) {
 
 TEST(PlanCommand, TheSurveyIsCutForTheReturnHome) {
   const std::string dir = tempDir("plan_short");
-  writeFile(dir + "/m.yaml", std::string(kExampleHome) + "mission:\n  time_limit_s: 300.0\n");
+  // 300 s at MODEL's 1 m/s: too short for the whole survey and its return.
+  writeFile(dir + "/m.yaml", std::string(kExampleHome) + "mission:\n  time_limit_s: 300.0\n  cruise_speed_mps: 1.0\n");
   const Outcome r = runVantage("plan --mission " + dir + "/m.yaml --out " + dir + "/out");
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json plan = loadJson(dir + "/out/plan.json");
@@ -216,13 +217,13 @@ TEST(PlanCommand, AUtmPriorIsPlacedAroundTheHomePoint) {
   EXPECT_LT((yamlVector(run2, "box_min_m") - box_lo).cwiseAbs().maxCoeff(), 1e-3);
 
   // The wrong zone puts the model 6 deg of longitude, 423 km, away: refused, naming the reach
-  // (1 m/s for 1200 s by default).
+  // (5 m/s for 1200 s by default).
   const Outcome far = runVantage("plan --mission " + dir + "/m.yaml --prior " + dir + "/utm.obj --prior-utm 31N --out " +
                                  dir + "/out3");
   EXPECT_EQ(far.code, 3) << far.out;
   EXPECT_NE(errorLine(far.out).find("/utm.obj: the georeferenced prior lies "), std::string::npos) << far.out;
   EXPECT_NE(errorLine(far.out).find(" m from home, beyond the mission's reach (mission.cruise_speed_mps * "
-                                    "mission.time_limit_s / 2 = 600 m): check --prior-utm, --prior-offset and "
+                                    "mission.time_limit_s / 2 = 3000 m): check --prior-utm, --prior-offset and "
                                     "the home point"),
             std::string::npos)
       << far.out;
@@ -274,7 +275,7 @@ INSTANTIATE_TEST_SUITE_P(
             "the home's height)"},
         BadMission{"short_time_limit", "mission:\n  time_limit_s: 20.0\n", 6,
                    "mission.time_limit_s = 20: shorter than take-off and landing (2 * "
-                   "mission.min_altitude_m / mission.cruise_speed_mps + mission.reserve_s = 34 s)"},
+                   "mission.min_altitude_m / mission.cruise_speed_mps + mission.reserve_s = 30.8 s)"},
         BadMission{
             "home_outside_area",
             // A 0.002 degree square about 1 km north of home.

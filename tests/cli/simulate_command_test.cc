@@ -246,4 +246,29 @@ TEST(CompareCommand, TwoMethodsOneStartWritesTablesAndFigures) {
   }
 }
 
+// compare flies MODEL's 1 m/s (the paper's protocol) unless told otherwise; simulate flies the
+// operator default, 5 m/s (docs/model.md 25). Each run's run.yaml says which.
+TEST(CompareCommand, FliesModelsSpeedUnlessTold) {
+  const std::string dir = testing::TempDir() + "/cmp_speed";
+  const std::string small = "--scene gz_house_1 --methods expected_uncertainty --starts 1 --views 1 --size 32 "
+                            "--frame-rate 2 --candidates 20 --rays 16";
+  auto speedIn = [](const std::string& yaml) {
+    std::ifstream in(yaml);
+    for (std::string line; std::getline(in, line);)
+      if (const auto at = line.find("cruise_speed_mps: "); at != std::string::npos)
+        return std::stod(line.substr(at + 18));
+    return std::nan("");
+  };
+  Outcome r = runVantage("compare " + small + " --out " + dir + "/a");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(speedIn(dir + "/a/runs/expected_uncertainty/start_1/run.yaml"), 1.0);
+  r = runVantage("compare " + small + " --cruise-speed 3 --out " + dir + "/b");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(speedIn(dir + "/b/runs/expected_uncertainty/start_1/run.yaml"), 3.0);
+  r = runVantage("simulate --scene gz_house_1 --views 1 --size 32 --frame-rate 2 --candidates 20 --rays 16 -q --out " +
+                 dir + "/s");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(speedIn(dir + "/s/run.yaml"), 5.0);
+}
+
 }  // namespace

@@ -2,3 +2,5 @@
 # per_decision) does not depend on the number of rays, so 16 x 16 rays need no rescaling.
 gain:
   balance: per_decision
+mission:
+  cruise_speed_mps: 1.0  # MODEL's 1 m/s: the time limits of the tests are set for it

@@ -39,7 +39,8 @@ TEST(ConfigIo, DefaultsMatchTheModel) {
   EXPECT_EQ(c.cost.start_distance_weight_max_per_m, 12000.0);
   EXPECT_EQ(c.cost.altitude_weight_min_per_m, 300.0);
   EXPECT_EQ(c.cost.altitude_weight_max_per_m, 4000.0);
-  EXPECT_EQ(c.mission.cruise_speed_mps, 1.0);
+  EXPECT_EQ(c.mission.cruise_speed_mps, 5.0);  // QGroundControl's multirotor default (docs/model.md 25)
+  EXPECT_EQ(mission::MissionOptions::kModelCruiseSpeedMps, 1.0);  // MODEL 1, for compare and bench
 }
 
 TEST(ConfigIo, PrintedDefaultsReadBackIdentical) {

@@ -51,6 +51,8 @@ Config smallConfig() {
   c.mission.time_limit_s = 2000;
   c.camera.render_image_size_px = 32;
   c.camera.frame_rate_hz = 1.0;
+  // MODEL's 1 m/s: a frame every metre, and the time limits below are set for it.
+  c.mission.cruise_speed_mps = MissionOptions::kModelCruiseSpeedMps;
   c.candidates.count = 24;
   c.gain.rays_per_axis = 16;  // the default balance (per_decision) does not depend on the ray count
   return c;
