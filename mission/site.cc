@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "core/check.h"
 #include "core/error.h"
@@ -84,6 +85,25 @@ void checkStartOutsideBox(const MissionOptions& mo) {
                       "mission.start_m = " + formatValue(mo.start_m) +
                           " lies under the box, which is all unknown before the flight: no take-off "
                           "is possible; put the start outside the box (or give a prior: plan --prior)");
+}
+
+std::string structureBeyondBoxNote(const Box& structure, const Box& box, double tolerance_m) {
+  std::string faces;
+  auto face = [&](const char* name, double beyond_m) {
+    if (!(beyond_m > tolerance_m)) return;
+    char by[32];
+    std::snprintf(by, sizeof by, " by %.2f m", beyond_m);
+    faces += std::string(faces.empty() ? "" : ", ") + name + by;
+  };
+  face("west (x min)", box.min_m.x() - structure.min_m.x());
+  face("east (x max)", structure.max_m.x() - box.max_m.x());
+  face("south (y min)", box.min_m.y() - structure.min_m.y());
+  face("north (y max)", structure.max_m.y() - box.max_m.y());
+  face("top (z max)", structure.max_m.z() - box.max_m.z());
+  if (faces.empty()) return "";
+  return "warning: the structure reaches beyond the box: " + faces +
+         ". Only the box is mapped; what lies outside counts as free, so paths near those faces "
+         "may pass through it: grow the box (--box or mission.box_*) to take it in";
 }
 
 }  // namespace vantage::mission

@@ -36,4 +36,10 @@ void checkSite(const MissionOptions& mission, const std::vector<Eigen::Vector2d>
 // all unknown, so no take-off is possible there (the survey of `plan`, mission/survey.h).
 void checkStartOutsideBox(const MissionOptions& mission);
 
+// What the operator should know when a structure (the bounds of a scene mesh or prior) reaches
+// beyond the box's sides or top by more than `tolerance_m`: the map covers the box only, so what
+// lies outside is never mapped and counts as free, and paths near those faces may pass through
+// it. Names each face crossed and by how much; "" when none is.
+std::string structureBeyondBoxNote(const Box& structure, const Box& box, double tolerance_m);
+
 }  // namespace vantage::mission

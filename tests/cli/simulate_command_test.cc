@@ -222,6 +222,20 @@ TEST(SimulateCommand, AStartInsideAClosedStructureIsRefused) {
   EXPECT_FALSE(probe.good());
 }
 
+// A box that cuts through the house: simulate warns, naming the faces crossed, and still runs.
+TEST(SimulateCommand, WarnsWhenTheSceneReachesBeyondTheBox) {
+  const std::string dir = testing::TempDir() + "/sim_beyond";
+  const Outcome r = runVantage("simulate --scene gz_house_1 --box -4,-4,0,4,4,12 --views 1 --size 32 --frame-rate 2 "
+                               "--candidates 20 --rays 16 -q --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: the structure reaches beyond the box: west (x min) by "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("grow the box"), std::string::npos) << r.out;
+  const Outcome inside = runVantage("simulate --scene gz_house_1 --views 1 --size 32 --frame-rate 2 "
+                                    "--candidates 20 --rays 16 -q --out " + dir + "_default");
+  EXPECT_EQ(inside.code, 0) << inside.out;
+  EXPECT_EQ(inside.out.find("reaches beyond the box"), std::string::npos) << inside.out;
+}
+
 TEST(SimulateCommand, BadSceneAndBadFlags) {
   EXPECT_EQ(runVantage("simulate --scene no_such_scene --out /tmp/x").code, 3);
   EXPECT_EQ(runVantage("simulate --scene gz_house_1 --time-limit -5 --out /tmp/x").code, 2);

@@ -72,5 +72,17 @@ TEST(SurveyStart, MustLieOutsideTheBoxFootprint) {
   EXPECT_NO_THROW(checkStartOutsideBox(m));
 }
 
+// The box -14.5 .. 14.5, -16 .. 16, 0 .. 25 against structures by hand: inside, below ground (not a
+// face the map misses), and one beyond the east face by 1 m and the top by 3 m.
+TEST(StructureBeyondBox, NamesEachFaceCrossedAndByHowMuch) {
+  const Box box{Eigen::Vector3d(-14.5, -16, 0), Eigen::Vector3d(14.5, 16, 25)};
+  EXPECT_EQ(structureBeyondBoxNote(Box{Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(10, 10, 20)}, box, 0.5), "");
+  EXPECT_EQ(structureBeyondBoxNote(Box{Eigen::Vector3d(-10, -10, -3), Eigen::Vector3d(14.9, 10, 20)}, box, 0.5), "");
+  EXPECT_EQ(structureBeyondBoxNote(Box{Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(15.5, 10, 28)}, box, 0.5),
+            "warning: the structure reaches beyond the box: east (x max) by 1.00 m, top (z max) by 3.00 m. "
+            "Only the box is mapped; what lies outside counts as free, so paths near those faces may pass "
+            "through it: grow the box (--box or mission.box_*) to take it in");
+}
+
 }  // namespace
 }  // namespace vantage::mission
