@@ -18,7 +18,6 @@
 #include "core/error.h"
 #include "io/report.h"
 #include "io/report_html.h"
-#include "mission/site.h"
 
 namespace vantage::cli {
 
@@ -48,10 +47,7 @@ Command addCompareCommand(CLI::App& app) {
             mission::Config paper;  // MODEL 1's cruise speed unless the mission file sets one
             paper.mission.cruise_speed_mps = mission::MissionOptions::kModelCruiseSpeedMps;
             mission::Config base = effectiveConfig(args->sim, scene, paper);
-            if (const std::string beyond = mission::structureBeyondBoxNote(scene.mesh_bounds, base.mission.box,
-                                                                           base.map.voxel_size_m);
-                !beyond.empty())
-              std::fprintf(stderr, "%s\n", beyond.c_str());
+            warnIfBeyondBox(scene, base);
             base.mission.time_cost = false;         // MODEL 10: time-dependent cost off
             base.mission.return_guarantee = false;  // the paper's comparison runs without it
             base.mission.stop_on_nonpositive_utility = false;  // every run flies its N views

@@ -27,7 +27,6 @@
 #include "io/sim_sensor.h"
 #include "mission/explorer.h"
 #include "mission/survey.h"
-#include "mission/site.h"
 
 namespace vantage::cli {
 
@@ -255,11 +254,7 @@ Command addPlanCommand(CLI::App& app) {
       setup.config.validate();
     }
     const mission::Config& config = setup.config;
-    if (scene)
-      if (const std::string beyond = mission::structureBeyondBoxNote(scene->mesh_bounds, config.mission.box,
-                                                                     config.map.voxel_size_m);
-          !beyond.empty())
-        std::fprintf(stderr, "%s\n", beyond.c_str());
+    if (scene) warnIfBeyondBox(*scene, config);
     mission::MissionPlan plan;
     std::string what;
     std::optional<VoxelGrid> unknown_map;       // the survey's: the box, all unknown

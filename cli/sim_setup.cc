@@ -1,6 +1,7 @@
 #include "cli/sim_setup.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/config_io.h"
+#include "mission/site.h"
 
 namespace vantage::cli {
 
@@ -158,6 +160,12 @@ std::vector<Eigen::Vector3d> circleStarts(const Box& box, double hull_offset_m, 
     out.emplace_back(c.x() + radius * std::cos(a), c.y() + radius * std::sin(a), 0.0);
   }
   return out;
+}
+
+void warnIfBeyondBox(const io::Scene& scene, const mission::Config& config) {
+  const std::string note =
+      mission::structureBeyondBoxNote(scene.mesh_bounds, config.mission.box, config.map.voxel_size_m);
+  if (!note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
 }
 
 mission::Config effectiveConfig(const SimArgs& a, const io::Scene& scene, mission::Config c) {

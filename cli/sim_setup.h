@@ -57,6 +57,10 @@ void addSimFlags(CLI::App* sub, SimArgs& args, bool with_method_and_start);
 // defaultStart(). Validated (ConfigError).
 mission::Config effectiveConfig(const SimArgs& args, const io::Scene& scene, mission::Config defaults = {});
 
+// Prints mission::structureBeyondBoxNote's warning to stderr when the scene reaches beyond the
+// mission's box.
+void warnIfBeyondBox(const io::Scene& scene, const mission::Config& config);
+
 // The documented default start: on the ground, south of the box centre, one hull offset outside
 // the box: (centre x, min y - hull offset, 0).
 Eigen::Vector3d defaultStart(const Box& box, double hull_offset_m);

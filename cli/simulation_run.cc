@@ -18,7 +18,6 @@
 #include "io/report.h"
 #include "io/sim_sensor.h"
 #include "io/visible_surface.h"
-#include "mission/site.h"
 
 namespace vantage::cli {
 
@@ -117,10 +116,7 @@ SimulationOutcome runSimulation(const SimArgs& args, bool progress) {
   const std::string note = placementNote(scene);
   if (progress && !note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
   const mission::Config config = effectiveConfig(args, scene);
-  if (const std::string beyond = mission::structureBeyondBoxNote(scene.mesh_bounds, config.mission.box,
-                                                                 config.map.voxel_size_m);
-      !beyond.empty())
-    std::fprintf(stderr, "%s\n", beyond.c_str());
+  warnIfBeyondBox(scene, config);
   return runSimulation(config, scene, args.out, args.threads, progress);
 }
 

@@ -25,8 +25,9 @@ struct CostOptions {
   // (docs/model.md 20); false: only the turns along the path (MODEL 6).
   bool turn_includes_view_legs = true;
   // How the time terms of Eq. (17) enter gain.balance per_decision (docs/model.md 24): "shares"
-  // (each its share of the largest among the decision's candidates, times w(t) / w_max) or
-  // "distance_units" (in units of w_d times the longest path, Table 1's ratio to w_d).
+  // (each its share of the largest among the decision's candidates, times w(t) / w_max and the
+  // ramp's progress, 0 at t_critical, 1 at the latest landing) or "distance_units" (in units of
+  // w_d times the longest path, Table 1's ratio to w_d).
   std::string time_terms = "shares";
 
   void validate() const {
@@ -68,7 +69,8 @@ struct CostOptions {
       "time_limit: Eq. (18) as printed");
     v("time_terms", time_terms,
       "with gain.balance per_decision: shares (each time term its share of the largest among the "
-      "candidates, times w(t) / w_max) or distance_units (in units of w_d times the longest path)");
+      "candidates, times w(t) / w_max and the ramp's progress from t_critical) or distance_units "
+      "(in units of w_d times the longest path)");
   }
 
   // The largest weight validate() takes (Table 1's largest is 3e4): far beyond it, a wrong unit.
