@@ -362,7 +362,8 @@ struct Explorer::Impl {
     // The start's d and theta are those of the return to above it (docs/model.md 24): the
     // descent that ends it ends every mission, whichever candidate wins, and no other
     // candidate's cost counts it.
-    const geometry::Path costed = c.is_home ? withoutDescent(c.path) : c.path;
+    const geometry::Path descentless = c.is_home ? withoutDescent(c.path) : geometry::Path{};
+    const geometry::Path& costed = c.is_home ? descentless : c.path;
     c.path_length_m = costed.lengthM();
     c.max_turn_rad = costed.maxDirectionChangeRad(direction);
     const Eigen::Vector3d to_candidate =
