@@ -60,6 +60,7 @@ Command addBenchCommand(CLI::App& app) {
     bool skip_decisions = false;
     std::string scene;
     MeshFlags mesh;
+    std::vector<double> box;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -72,7 +73,16 @@ Command addBenchCommand(CLI::App& app) {
                   "Scene of the rendering and mission benchmarks: a bundled name or a mesh file (default: the "
                   "default scene)");
   addMeshFlags(sub, args->mesh);
+  sub->add_option("--box", args->box,
+                  "Box of the mission benchmark xmin,ymin,zmin,xmax,ymax,zmax in metres (default: the "
+                  "standard 29 x 32 x 25 m box centred on the scene; for a large scene, e.g. its "
+                  "extents + 2 m)")
+      ->delimiter(',')
+      ->expected(6);
   return {sub, [args] {
+            // Bad flags are refused before the long measurements start.
+            const bool own_box = !args->box.empty();
+            const Box mission_box = own_box ? parseBox(args->box) : Box{};
             nlohmann::ordered_json out;
             const MapOptions map;
             const CameraOptions camera;
@@ -152,6 +162,7 @@ Command addBenchCommand(CLI::App& app) {
               const Eigen::Vector3d centre = s.mesh_bounds.center();
               c.mission.box.min_m = Eigen::Vector3d(centre.x() - 14.5, centre.y() - 16.0, 0.0);
               c.mission.box.max_m = Eigen::Vector3d(centre.x() + 14.5, centre.y() + 16.0, 25.0);
+              if (own_box) c.mission.box = mission_box;
               c.mission.start_m = defaultStart(c.mission.box, c.hull.offset_m);
               c.mission.max_views = args->decisions;
               c.mission.cruise_speed_mps = mission::MissionOptions::kModelCruiseSpeedMps;

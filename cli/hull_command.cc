@@ -39,22 +39,6 @@ struct HullArgs {
   std::string out_dir;
 };
 
-Box parseBox(const std::vector<double>& v) {
-  bool finite = v.size() == 6;
-  for (double x : v) finite = finite && std::isfinite(x);
-  if (!finite) {
-    std::ostringstream text;
-    for (std::size_t i = 0; i < v.size(); ++i) text << (i ? "," : "") << v[i];
-    throw ConfigError("--box", "--box = \"" + text.str() +
-                                   "\": must be six finite numbers xmin,ymin,zmin,xmax,ymax,zmax");
-  }
-  Box box;
-  box.min_m = {v[0], v[1], v[2]};
-  box.max_m = {v[3], v[4], v[5]};
-  box.validate("--box");
-  return box;
-}
-
 std::string pointsPly(const std::vector<Eigen::Vector3d>& points) {
   std::ostringstream out;
   out << "ply\nformat ascii 1.0\ncomment vantage hull: centres of the wrapped boundary voxels (m, ENU)\n"

@@ -61,6 +61,10 @@ mission::Config effectiveConfig(const SimArgs& args, const io::Scene& scene, mis
 // mission's box.
 void warnIfBeyondBox(const io::Scene& scene, const mission::Config& config);
 
+// --box's six numbers xmin,ymin,zmin,xmax,ymax,zmax as a box; ConfigError naming --box when they
+// are not six finite numbers or not a valid box.
+Box parseBox(const std::vector<double>& v);
+
 // The documented default start: on the ground, south of the box centre, one hull offset outside
 // the box: (centre x, min y - hull offset, 0).
 Eigen::Vector3d defaultStart(const Box& box, double hull_offset_m);

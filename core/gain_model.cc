@@ -15,18 +15,23 @@ void GainScratch::beginFrame(std::int64_t n) {
 
 const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g) {
   const std::int64_t n = g.size();
-  if (octant_distance_grid == g.instanceId() && octant_distance_revision == g.stateRevision() &&
-      static_cast<std::int64_t>(octant_distance.size()) == 8 * n)
-    return octant_distance.data();
+  if (octant_distance && octant_distance_grid == g.instanceId() &&
+      octant_distance_revision == g.stateRevision() && static_cast<std::int64_t>(octant_distance->size()) == 8 * n)
+    return octant_distance->data();
+  // Shared fields are never written: another scratch may be reading them.
+  if (!octant_distance || octant_distance.use_count() > 1) octant_distance = std::make_shared<OctantFields>();
+  octant_distance->resize(static_cast<std::size_t>(8 * n));
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  octant_distance.resize(static_cast<std::size_t>(8 * n));
   const std::uint8_t* st = g.stateArray().data();
   constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::Free);
+  std::vector<std::uint8_t> others(static_cast<std::size_t>(nx));
   for (int o = 0; o < 8; ++o) {
     const int sx = (o & 1) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 4) ? -1 : 1;
-    std::uint8_t* e = octant_distance.data() + o * n;
+    std::uint8_t* e = octant_distance->data() + o * n;
     // E(v) = 1 + min of E over the 7 voxels v + (a sx, b sy, c sz), a, b, c in {0, 1} not all 0
-    // (outside the grid: no bound), so v's neighbours towards the octant come first.
+    // (outside the grid: no bound), so v's neighbours towards the octant come first. The six
+    // neighbours in rows already done are taken first over the whole row (a loop the compiler
+    // vectorises), then the one in this row, x by x.
     for (int zc = 0; zc < nz; ++zc) {
       const int z = sz > 0 ? nz - 1 - zc : zc;
       const bool hz = z + sz >= 0 && z + sz < nz;
@@ -35,38 +40,33 @@ const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g) {
         const bool hy = y + sy >= 0 && y + sy < ny;
         const std::uint8_t* s_row = st + g.index(0, y, z);
         std::uint8_t* row = e + g.index(0, y, z);
-        const std::uint8_t* ry = hy ? e + g.index(0, y + sy, z) : nullptr;
-        const std::uint8_t* rz = hz ? e + g.index(0, y, z + sz) : nullptr;
-        const std::uint8_t* ryz = hy && hz ? e + g.index(0, y + sy, z + sz) : nullptr;
-        for (int xc = 0; xc < nx; ++xc) {
-          const int x = sx > 0 ? nx - 1 - xc : xc;
-          if (s_row[x] != kFree) {
-            row[x] = 0;
-            continue;
+        std::uint8_t* m = others.data();
+        std::fill(m, m + nx, std::uint8_t{254});
+        for (const std::uint8_t* r : {hy ? e + g.index(0, y + sy, z) : nullptr, hz ? e + g.index(0, y, z + sz) : nullptr,
+                                      hy && hz ? e + g.index(0, y + sy, z + sz) : nullptr}) {
+          if (r == nullptr) continue;
+          for (int x = 0; x < nx; ++x) m[x] = std::min(m[x], r[x]);
+          if (sx > 0) {
+            for (int x = 0; x + 1 < nx; ++x) m[x] = std::min(m[x], r[x + 1]);
+          } else {
+            for (int x = 1; x < nx; ++x) m[x] = std::min(m[x], r[x - 1]);
           }
-          const bool hx = x + sx >= 0 && x + sx < nx;
-          int m = 254;
-          if (hx) m = std::min<int>(m, row[x + sx]);
-          if (ry) {
-            m = std::min<int>(m, ry[x]);
-            if (hx) m = std::min<int>(m, ry[x + sx]);
-          }
-          if (rz) {
-            m = std::min<int>(m, rz[x]);
-            if (hx) m = std::min<int>(m, rz[x + sx]);
-          }
-          if (ryz) {
-            m = std::min<int>(m, ryz[x]);
-            if (hx) m = std::min<int>(m, ryz[x + sx]);
-          }
-          row[x] = static_cast<std::uint8_t>(m + 1);
+        }
+        if (sx > 0) {
+          std::uint8_t next = 254;  // E of x + 1 (none beyond the grid)
+          for (int x = nx - 1; x >= 0; --x)
+            next = row[x] = s_row[x] != kFree ? std::uint8_t{0} : static_cast<std::uint8_t>(std::min(m[x], next) + 1);
+        } else {
+          std::uint8_t next = 254;
+          for (int x = 0; x < nx; ++x)
+            next = row[x] = s_row[x] != kFree ? std::uint8_t{0} : static_cast<std::uint8_t>(std::min(m[x], next) + 1);
         }
       }
     }
   }
   octant_distance_grid = g.instanceId();
   octant_distance_revision = g.stateRevision();
-  return octant_distance.data();
+  return octant_distance->data();
 }
 
 std::vector<Eigen::Vector3d> gainRayDirections(int rays_per_axis, double fov_deg) {

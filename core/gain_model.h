@@ -13,6 +13,7 @@
 
 #include "core/camera.h"
 #include "core/gain_options.h"
+#include "core/large_buffer.h"
 #include "core/voxel_grid.h"
 
 namespace vantage {
@@ -31,13 +32,14 @@ struct GainScratch {
   // free (voxels outside the grid count as free). Recomputed when the grid object or its states
   // changed. The paper's gain uses them to skip free space (same value, fewer steps).
   const std::uint8_t* octantDistance(const VoxelGrid& grid);
-  // Takes the fields `other` holds (a copy: cheaper than computing them again).
+  // Shares the fields `other` holds (read only: a recomputation makes fields of its own).
   void shareOctantFields(const GainScratch& other) {
     octant_distance = other.octant_distance;
     octant_distance_grid = other.octant_distance_grid;
     octant_distance_revision = other.octant_distance_revision;
   }
-  std::vector<std::uint8_t> octant_distance;
+  using OctantFields = std::vector<std::uint8_t, LargeBufferAllocator<std::uint8_t>>;
+  std::shared_ptr<OctantFields> octant_distance;
   std::uint64_t octant_distance_grid = 0, octant_distance_revision = 0;
 };
 

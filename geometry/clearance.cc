@@ -56,49 +56,121 @@ ClearanceField::ClearanceField(const VoxelGrid& grid)
   // it (in voxels, so that the field scales with the map).
   const int pad = 2 * kPaddingVoxels;
   origin_ = grid.origin() - Eigen::Vector3d::Constant(pad * h_);
-  lx_ = 2 * grid.nx() + 1 + 2 * pad;
-  ly_ = 2 * grid.ny() + 1 + 2 * pad;
-  lz_ = 2 * grid.nz() + 1 + 2 * pad;
+  const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  lx_ = 2 * nx + 1 + 2 * pad;
+  ly_ = 2 * ny + 1 + 2 * pad;
+  lz_ = 2 * nz + 1 + 2 * pad;
   const std::int64_t n = static_cast<std::int64_t>(lx_) * ly_ * lz_;
   const float inf = std::numeric_limits<float>::infinity();
-  dist_.assign(static_cast<std::size_t>(n), inf);
-  auto lat = [&](int a, int b, int c) {
-    return a + static_cast<std::int64_t>(lx_) * (b + static_cast<std::int64_t>(ly_) * c);
-  };
-  // Features: every lattice point of a closed non-free cube (27 per voxel).
   const std::vector<std::uint8_t>& state = grid.stateArray();
   const auto free_state = static_cast<std::uint8_t>(VoxelState::Free);
-  for (int iz = 0; iz < grid.nz(); ++iz)
-    for (int iy = 0; iy < grid.ny(); ++iy)
-      for (int ix = 0; ix < grid.nx(); ++ix) {
-        if (state[grid.index(ix, iy, iz)] == free_state) continue;
-        has_obstacles_ = true;
-        for (int c = pad + 2 * iz; c <= pad + 2 * iz + 2; ++c)
-          for (int b = pad + 2 * iy; b <= pad + 2 * iy + 2; ++b)
-            for (int a = pad + 2 * ix; a <= pad + 2 * ix + 2; ++a) dist_[lat(a, b, c)] = 0.0f;
-      }
+  for (const std::uint8_t s : state) has_obstacles_ |= s != free_state;
   if (!has_obstacles_) return;
+  dist_.resize(static_cast<std::size_t>(n));
 
-  const int longest = std::max(lx_, std::max(ly_, lz_));
-  std::vector<double> f(longest), d(longest), z(longest + 1);
-  std::vector<int> v(longest);
-  auto pass = [&](int len, std::int64_t stride, int count_a, std::int64_t stride_a, int count_b,
-                  std::int64_t stride_b) {
-    for (int b = 0; b < count_b; ++b)
-      for (int a = 0; a < count_a; ++a) {
-        float* line = dist_.data() + a * stride_a + b * stride_b;
-        for (int q = 0; q < len; ++q) f[q] = line[q * stride];
-        distanceTransform1d(f.data(), len, d.data(), v.data(), z.data());
-        for (int q = 0; q < len; ++q) line[q * stride] = static_cast<float>(d[q]);
-      }
+  // Features: every lattice point of a closed non-free cube. Lattice coordinate 2i + pad .. 2i + 2
+  // + pad belongs to voxel i along each axis, so a lattice line along x at (b, c) meets the cubes
+  // of at most 2 x 2 voxel rows (iy, iz); its features are the lattice points a with a voxel of
+  // those rows non-free at (a - pad) / 2 or, at an even a - pad, at (a - pad) / 2 - 1. The first
+  // pass of the separable transform, along x, is then the squared distance to the nearest feature
+  // (two sweeps), the second along y, the third along z with the conversion to metres. The first
+  // two run plane by plane (z = c), while the plane is in the cache; the second and third on
+  // blocks of kBlock neighbouring lines, copied into a buffer kBlock contiguous values per step,
+  // so that memory is read in whole cache lines whatever the stride.
+  auto voxelRange = [](int l, int count, int& lo, int& hi) {  // the voxels whose cube holds lattice l
+    lo = 0, hi = -1;
+    if (l < 0 || l > 2 * count) return;
+    lo = l % 2 == 0 ? std::max(0, l / 2 - 1) : (l - 1) / 2;
+    hi = l % 2 == 0 ? std::min(count - 1, l / 2) : (l - 1) / 2;
   };
-  const std::int64_t sx = 1, sy = lx_, sz = static_cast<std::int64_t>(lx_) * ly_;
-  pass(lx_, sx, ly_, sy, lz_, sz);  // along x
-  pass(ly_, sy, lx_, sx, lz_, sz);  // along y
-  pass(lz_, sz, lx_, sx, ly_, sy);  // along z
+  const std::int64_t sz = static_cast<std::int64_t>(lx_) * ly_;
+  std::vector<std::uint8_t> row(static_cast<std::size_t>(nx));
+  std::vector<std::int32_t> last(static_cast<std::size_t>(lx_));
+  auto alongX = [&](int b, int c, float* line) {
+    int z0, z1, y0, y1;
+    voxelRange(c - pad, nz, z0, z1);
+    voxelRange(b - pad, ny, y0, y1);
+    bool any = false;
+    std::fill(row.begin(), row.end(), std::uint8_t{0});
+    for (int iz = z0; iz <= z1; ++iz)
+      for (int iy = y0; iy <= y1; ++iy) {
+        const std::uint8_t* s = state.data() + grid.index(0, iy, iz);
+        for (int ix = 0; ix < nx; ++ix) {
+          const std::uint8_t hit = s[ix] != free_state;
+          row[static_cast<std::size_t>(ix)] |= hit;
+          any |= hit != 0;
+        }
+      }
+    if (!any) {
+      std::fill(line, line + lx_, inf);
+      return;
+    }
+    auto feature = [&](int a) {
+      const int l = a - pad;
+      if (l < 0 || l > 2 * nx) return false;
+      const int i = l / 2;
+      return (i < nx && row[static_cast<std::size_t>(i)]) ||
+             (l % 2 == 0 && i > 0 && row[static_cast<std::size_t>(i - 1)]);
+    };
+    std::int32_t previous = -1;  // the nearest feature at or before a
+    for (int a = 0; a < lx_; ++a) {
+      if (feature(a)) previous = a;
+      last[static_cast<std::size_t>(a)] = previous;
+    }
+    std::int32_t next = -1;  // the nearest feature at or after a
+    for (int a = lx_ - 1; a >= 0; --a) {
+      const std::int32_t p = last[static_cast<std::size_t>(a)];
+      if (p == a) next = a;
+      std::int64_t gap = std::numeric_limits<std::int32_t>::max();
+      if (p >= 0) gap = a - p;
+      if (next >= 0) gap = std::min<std::int64_t>(gap, next - a);
+      line[a] = next < 0 && p < 0 ? inf : static_cast<float>(gap * gap);
+    }
+  };
+
+  constexpr int kBlock = 16;
+  const int longest = std::max(ly_, lz_);
+  std::vector<double> f(static_cast<std::size_t>(longest)), d(static_cast<std::size_t>(longest)),
+      z(static_cast<std::size_t>(longest) + 1);
+  std::vector<int> v(static_cast<std::size_t>(longest));
+  std::vector<float> block(static_cast<std::size_t>(longest) * kBlock);
+  // The lines of len samples `stride` apart from base + a, a < lx_; `finish` maps each result.
+  auto lines = [&](float* base, int len, std::int64_t stride, auto finish) {
+    for (int a0 = 0; a0 < lx_; a0 += kBlock) {
+      const int width = std::min(kBlock, lx_ - a0);
+      for (int q = 0; q < len; ++q)
+        std::copy_n(base + a0 + q * stride, width, block.data() + static_cast<std::size_t>(q) * kBlock);
+      for (int w = 0; w < width; ++w) {
+        bool all_zero = true, all_inf = true;
+        for (int q = 0; q < len; ++q) {
+          const float x = block[static_cast<std::size_t>(q) * kBlock + w];
+          all_zero &= x == 0.0f;
+          all_inf &= x == inf;
+          f[static_cast<std::size_t>(q)] = x;
+        }
+        if (all_zero || all_inf) {  // the transform leaves such a line as it is
+          for (int q = 0; q < len; ++q) d[static_cast<std::size_t>(q)] = f[static_cast<std::size_t>(q)];
+        } else {
+          distanceTransform1d(f.data(), len, d.data(), v.data(), z.data());
+        }
+        for (int q = 0; q < len; ++q)
+          block[static_cast<std::size_t>(q) * kBlock + w] = finish(d[static_cast<std::size_t>(q)]);
+      }
+      for (int q = 0; q < len; ++q)
+        std::copy_n(block.data() + static_cast<std::size_t>(q) * kBlock, width, base + a0 + q * stride);
+    }
+  };
+  auto squared = [](double x) { return static_cast<float>(x); };
+  for (int c = 0; c < lz_; ++c) {
+    float* plane = dist_.data() + c * sz;
+    for (int b = 0; b < ly_; ++b) alongX(b, c, plane + b * static_cast<std::int64_t>(lx_));
+    lines(plane, ly_, lx_, squared);  // along y
+  }
   // Squared lattice distances are integers below 2^24 for any grid that fits in memory, so the
-  // float storage above is exact; convert to metres.
-  for (float& x : dist_) x = x == inf ? inf : static_cast<float>(std::sqrt(double(x)) * h_);
+  // float storage is exact; the last pass converts them to metres (sqrt(inf) = inf).
+  const double h = h_;
+  auto metres = [h](double x) { return static_cast<float>(std::sqrt(x) * h); };
+  for (int b = 0; b < ly_; ++b) lines(dist_.data() + b * static_cast<std::int64_t>(lx_), lz_, sz, metres);  // along z
 }
 
 double ClearanceField::latticeLowerBound(const Eigen::Vector3d& u) const {

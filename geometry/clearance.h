@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "core/large_buffer.h"
 #include "core/voxel_grid.h"
 
 namespace vantage::geometry {
@@ -51,7 +52,7 @@ class ClearanceField {
   double h_ = 0.0;  // lattice spacing = voxel_size / 2
   int lx_ = 0, ly_ = 0, lz_ = 0;
   bool has_obstacles_ = false;
-  std::vector<float> dist_;  // distance in metres at each lattice point, x fastest
+  std::vector<float, LargeBufferAllocator<float>> dist_;  // metres at each lattice point, x fastest
 };
 
 }  // namespace vantage::geometry

@@ -3,7 +3,8 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
+#include <cstdint>
+#include <unordered_map>
 #include <string>
 #include <utility>
 
@@ -29,6 +30,20 @@ using NeighborSearch = CGAL::Orthogonal_k_neighbor_search<SearchTraits>;
 using KdTree = NeighborSearch::Tree;
 
 constexpr int kMaxRefineRounds = 6;
+
+// An undirected edge (a, b) of vertex indices as one number.
+std::uint64_t edgeKey(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
+         static_cast<std::uint32_t>(std::max(a, b));
+}
+using TriangleKey = std::array<int, 3>;  // sorted vertex indices
+struct TriangleKeyHash {
+  std::size_t operator()(const TriangleKey& t) const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (const int v : t) h = (h ^ static_cast<std::uint32_t>(v)) * 0x100000001b3ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
 
 // Splits edges whose midpoint lies more than `tolerance` off the offset surface (distance
 // `offset` from the points) and moves the new vertex onto it along the edge's normal (the mean of
@@ -68,23 +83,25 @@ void refine(const std::vector<Point3>& points, double offset, double tolerance, 
     return p;
   };
   // Vertices never move once placed, so an edge's midpoint test and a triangle's centroid test
-  // give the same answer in every round: they are asked once.
-  std::map<std::pair<int, int>, bool> midpoint_off;
-  std::map<std::array<int, 3>, bool> centroid_off;
+  // give the same answer in every round: they are asked once. The tables are only looked up,
+  // never iterated, so their order cannot change the mesh.
+  std::unordered_map<std::uint64_t, bool> midpoint_off;
+  std::unordered_map<TriangleKey, bool, TriangleKeyHash> centroid_off;
   auto offSurface = [&](const Eigen::Vector3d& p) { return std::abs(distanceTo(p) - offset) > tolerance; };
   for (int round = 0; round < kMaxRefineRounds; ++round) {
-    std::map<std::pair<int, int>, Eigen::Vector3d> edge_normal;
+    std::unordered_map<std::uint64_t, Eigen::Vector3d> edge_normal;
+    edge_normal.reserve(2 * hull.triangles.size());
     for (const Eigen::Vector3i& t : hull.triangles) {
       const Eigen::Vector3d n = faceNormal(t);
       for (int k = 0; k < 3; ++k) {
-        const int a = t[k], b = t[(k + 1) % 3];
-        auto [it, fresh] = edge_normal.try_emplace({std::min(a, b), std::max(a, b)}, n);
+        auto [it, fresh] = edge_normal.try_emplace(edgeKey(t[k], t[(k + 1) % 3]), n);
         if (!fresh) it->second += n;
       }
     }
-    std::map<std::pair<int, int>, int> split;  // edge (low, high) -> new vertex, -1 = keep
+    std::unordered_map<std::uint64_t, int> split;  // edgeKey -> new vertex, -1 = keep
+    split.reserve(2 * hull.triangles.size());
     auto edgeVertex = [&](int a, int b, bool force) {
-      const std::pair<int, int> key(std::min(a, b), std::max(a, b));
+      const std::uint64_t key = edgeKey(a, b);
       auto it = split.find(key);
       if (it != split.end() && (it->second >= 0 || !force)) return it->second;
       const Eigen::Vector3d m = 0.5 * (hull.vertices[a] + hull.vertices[b]);
@@ -107,7 +124,7 @@ void refine(const std::vector<Point3>& points, double offset, double tolerance, 
       bool any = false;
       for (int k = 0; k < 3; ++k) any |= edgeVertex(t[k], t[(k + 1) % 3], false) >= 0;
       if (!any) {
-        std::array<int, 3> key{t[0], t[1], t[2]};
+        TriangleKey key{t[0], t[1], t[2]};
         std::sort(key.begin(), key.end());
         const auto [known, fresh] = centroid_off.try_emplace(key, false);
         if (fresh) known->second = offSurface((hull.vertices[t[0]] + hull.vertices[t[1]] + hull.vertices[t[2]]) / 3.0);
@@ -132,7 +149,7 @@ void refine(const std::vector<Point3>& points, double offset, double tolerance, 
       std::array<int, 3> m{};  // m[k]: new vertex on edge v[k] - v[k+1], or -1
       int count = 0;
       for (int k = 0; k < 3; ++k) {
-        const auto it = split.find({std::min(v[k], v[(k + 1) % 3]), std::max(v[k], v[(k + 1) % 3])});
+        const auto it = split.find(edgeKey(v[k], v[(k + 1) % 3]));
         m[k] = it == split.end() ? -1 : it->second;
         count += m[k] >= 0;
       }

@@ -106,4 +106,12 @@ TEST(Cli, BenchRunsOnAMeshFile) {
   EXPECT_NE(bundled.out.find("scene \"gz_house_1\" is bundled"), std::string::npos) << bundled.out;
 }
 
+TEST(Cli, BenchRefusesABadBoxBeforeMeasuring) {
+  const Outcome r = runVantage("bench --box 0,0,0,-1,1,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "vantage: error: --box_max_m = [-1, 1, 1]: x must be > --box_min_m x (0): the box is "
+                   "inverted or empty\n");
+  EXPECT_EQ(r.out.find("integrate_ms_256"), std::string::npos);  // nothing was measured
+}
+
 }  // namespace

@@ -185,6 +185,24 @@ TEST(GainScratch, OctantFieldsAreTheLargestFreeCubes) {
   EXPECT_GT(grown, 100);
 }
 
+// Scoring threads share one set of fields; a scratch that computes fields for another map makes
+// its own and leaves the shared ones as they were.
+TEST(GainScratch, SharedOctantFieldsAreNeverOverwritten) {
+  const VoxelGrid a = randomStateGrid(7, {4.5, 3.5, 3.0}, 0.7);
+  const VoxelGrid b = randomStateGrid(8, {4.5, 3.5, 3.0}, 0.7);
+  GainScratch first, second, fresh;
+  const std::uint8_t* fields_a = first.octantDistance(a);
+  second.shareOctantFields(first);
+  EXPECT_EQ(second.octantDistance(a), fields_a);  // shared, not copied
+  const std::vector<std::uint8_t> before(fields_a, fields_a + 8 * a.size());
+  const std::uint8_t* fields_b = first.octantDistance(b);
+  EXPECT_NE(fields_b, fields_a);
+  EXPECT_TRUE(std::equal(before.begin(), before.end(), second.octantDistance(a)));
+  const std::uint8_t* expected_b = fresh.octantDistance(b);
+  EXPECT_TRUE(std::equal(expected_b, expected_b + 8 * b.size(), fields_b));
+  EXPECT_FALSE(std::equal(before.begin(), before.end(), fields_b));  // the maps differ
+}
+
 // The skipping walk meets the non-free voxels of computeRayKeys' walk, in its order, up to where
 // the ray leaves the grid: random rays from inside and outside a sparse grid, octant fields as jumps.
 TEST(SkippingWalk, MeetsTheNonFreeVoxelsOfTheFullWalk) {
