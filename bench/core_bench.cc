@@ -21,6 +21,12 @@ const VoxelGrid& benchState() {
   return grid;
 }
 
+// The same views integrated into largeBenchmarkBox(): the same explored part, 15 times the voxels.
+const VoxelGrid& largeBenchState() {
+  static const VoxelGrid grid = makeBenchmarkState(MapOptions{}, CameraOptions{}, 128, largeBenchmarkBox());
+  return grid;
+}
+
 void BM_Integrate(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0));
   const MapOptions map;
@@ -88,12 +94,14 @@ BENCHMARK(BM_FrameGain)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 // A candidate's path gain (MODEL 6, distinct voxels): a 40 m straight path past the half-explored
 // state, frames every 1 m looking at the box's axis. Arg 0: exhaustive (every frame and ray);
 // arg 1: the screen of gain.evaluation screened (every second frame, a quarter of the rays).
+// large 1: the same in largeBenchmarkBox() (a new frame's clearing of the visited bits grows with
+// the grid).
 void BM_PathGain(benchmark::State& state) {
   const bool screen = state.range(0) == 1;
   const MapOptions map;
   const CameraOptions camera;
   const GainOptions gain;
-  const VoxelGrid& grid = benchState();
+  const VoxelGrid& grid = state.range(1) == 1 ? largeBenchState() : benchState();
   const auto model = makeGainModel(gain, camera, map);
   const Box box = benchmarkBox();
   const Eigen::Vector2d axis = box.center().head<2>();
@@ -113,10 +121,10 @@ void BM_PathGain(benchmark::State& state) {
     benchmark::DoNotOptimize(screen ? model->screenGain(grid, views, scratch) : model->expectedGain(grid, views, scratch));
   state.counters["frames"] = static_cast<double>(views.size());
 }
-BENCHMARK(BM_PathGain)->Arg(0)->Arg(1)->ArgName("screen")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PathGain)->ArgsProduct({{0, 1}, {0, 1}})->ArgNames({"screen", "large"})->Unit(benchmark::kMillisecond);
 
 void BM_OctantFields(benchmark::State& state) {
-  const VoxelGrid& grid = benchState();
+  const VoxelGrid& grid = state.range(0) == 1 ? largeBenchState() : benchState();
   GainScratch scratch;
   for (auto _ : state) {
     scratch.octant_distance_revision = ~std::uint64_t{0};  // force the rebuild
@@ -124,7 +132,7 @@ void BM_OctantFields(benchmark::State& state) {
   }
   state.counters["voxels"] = static_cast<double>(grid.size());
 }
-BENCHMARK(BM_OctantFields)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OctantFields)->Arg(0)->Arg(1)->ArgName("large")->Unit(benchmark::kMillisecond);
 
 // Both engines timed in one loop on identical rays and map; the counter is the ratio.
 void BM_FrameGainSpeedup(benchmark::State& state) {

@@ -10,6 +10,7 @@
 
 #include "core/camera.h"
 #include "core/map_update.h"
+#include "core/synthetic.h"
 #include "core/voxel_grid.h"
 #include "geometry/candidates.h"
 #include "geometry/clearance.h"
@@ -47,8 +48,15 @@ const VoxelGrid& halfExploredMap() {
   return grid;
 }
 
+// core/synthetic.h's half-explored benchmark state in its 104 x 64 x 52 m box: how the work over
+// the whole grid grows with a 100 m site.
+const VoxelGrid& largeMap() {
+  static const VoxelGrid grid = makeBenchmarkState(MapOptions{}, CameraOptions{}, 128, largeBenchmarkBox());
+  return grid;
+}
+
 void BM_HullRebuild(benchmark::State& state) {
-  const VoxelGrid& g = halfExploredMap();
+  const VoxelGrid& g = state.range(1) == 1 ? largeMap() : halfExploredMap();
   HullOptions options;
   options.refine_tolerance_m = static_cast<double>(state.range(0)) / 100.0;
   std::size_t triangles = 0, points = 0;
@@ -61,17 +69,20 @@ void BM_HullRebuild(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(points);
   state.counters["triangles"] = static_cast<double>(triangles);
 }
-BENCHMARK(BM_HullRebuild)->Arg(0)->Arg(20)->ArgName("refine_cm")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HullRebuild)
+    ->ArgsProduct({{0, 20}, {0, 1}})
+    ->ArgNames({"refine_cm", "large"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_ClearanceField(benchmark::State& state) {
-  const VoxelGrid& g = halfExploredMap();
+  const VoxelGrid& g = state.range(0) == 1 ? largeMap() : halfExploredMap();
   for (auto _ : state) {
     const ClearanceField field(g);
     benchmark::DoNotOptimize(field.hasObstacles());
   }
   state.counters["voxels"] = static_cast<double>(g.size());
 }
-BENCHMARK(BM_ClearanceField)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClearanceField)->Arg(0)->Arg(1)->ArgName("large")->Unit(benchmark::kMillisecond);
 
 void BM_CandidateSampling(benchmark::State& state) {
   const VoxelGrid& g = halfExploredMap();

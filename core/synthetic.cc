@@ -115,8 +115,15 @@ std::vector<Pose> benchmarkGainPoses() {
   return poses;
 }
 
-VoxelGrid makeBenchmarkState(const MapOptions& map, const CameraOptions& camera, int image_size_px) {
-  VoxelGrid grid(benchmarkBox(), map);
+Box largeBenchmarkBox() {
+  Box b;
+  b.min_m = Eigen::Vector3d(-52.0, -32.0, 0.0);
+  b.max_m = Eigen::Vector3d(52.0, 32.0, 52.0);
+  return b;
+}
+
+VoxelGrid makeBenchmarkState(const MapOptions& map, const CameraOptions& camera, int image_size_px, const Box& box) {
+  VoxelGrid grid(box, map);
   MapUpdater updater(map, camera);
   const SyntheticScene scene = benchmarkScene();
   for (const Pose& p : benchmarkIntegrationPoses())

@@ -43,9 +43,13 @@ std::vector<Pose> benchmarkPoses(int n, double start_rad = 0.0, double span_rad 
 std::vector<Pose> benchmarkIntegrationPoses();
 std::vector<Pose> benchmarkGainPoses();
 // The standard half-explored state: the benchmark scene integrated from
-// benchmarkIntegrationPoses() with `image_size_px` frames.
+// benchmarkIntegrationPoses() with `image_size_px` frames, in `box`.
 VoxelGrid makeBenchmarkState(const MapOptions& map = MapOptions{}, const CameraOptions& camera = CameraOptions{},
-                             int image_size_px = 128);
+                             int image_size_px = 128, const Box& box = benchmarkBox());
+// A 104 x 64 x 52 m box (15 times the benchmark box's voxels, the size of docs/performance.md's
+// 100 x 60 x 50 m site) with the benchmark box's centre in x and y, on the ground: for how the
+// costs over the whole grid grow with the site.
+Box largeBenchmarkBox();
 
 // The inputs of the covariance intersections of `voxels` surface voxels, each seen from
 // `views_per_voxel` views one after the other (centres 5-15 m away, above it), as the map update
