@@ -94,8 +94,8 @@ BENCHMARK(BM_FrameGain)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 // A candidate's path gain (MODEL 6, distinct voxels): a 40 m straight path past the half-explored
 // state, frames every 1 m looking at the box's axis. Arg 0: exhaustive (every frame and ray);
 // arg 1: the screen of gain.evaluation screened (every second frame, a quarter of the rays).
-// large 1: the same in largeBenchmarkBox() (a new frame's clearing of the visited bits grows with
-// the grid).
+// large 1: the same in largeBenchmarkBox(), 15 times the voxels (the walk's cost should not grow
+// with the grid; measured: it does not).
 void BM_PathGain(benchmark::State& state) {
   const bool screen = state.range(0) == 1;
   const MapOptions map;

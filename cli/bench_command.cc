@@ -165,7 +165,7 @@ Command addBenchCommand(CLI::App& app) {
               if (own_box) c.mission.box = mission_box;
               c.mission.start_m = defaultStart(c.mission.box, c.hull.offset_m);
               c.mission.max_views = args->decisions;
-              c.mission.cruise_speed_mps = mission::MissionOptions::kModelCruiseSpeedMps;
+              c.mission.useModelSpeeds();  // MODEL 6: 1 m/s along the 3-D path
               c.mission.time_cost = false;
               c.mission.return_guarantee = false;
               c.mission.time_limit_s = mission::MissionOptions::kMaxTimeS;  // no limit: the longest allowed

@@ -45,7 +45,7 @@ Command addCompareCommand(CLI::App& app) {
             if (const std::string note = placementNote(scene); !note.empty())
               std::fprintf(stderr, "%s\n", note.c_str());
             mission::Config paper;  // MODEL 1's cruise speed unless the mission file sets one
-            paper.mission.cruise_speed_mps = mission::MissionOptions::kModelCruiseSpeedMps;
+            paper.mission.useModelSpeeds();
             mission::Config base = effectiveConfig(args->sim, scene, paper);
             warnIfBeyondBox(scene, base);
             base.mission.time_cost = false;         // MODEL 10: time-dependent cost off

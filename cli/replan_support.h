@@ -33,7 +33,7 @@ struct MissionSetup {
 // a flight area polygon (area.polygon_file or area.polygon_latlon, converted to the world frame),
 // mission::structureBoxFromArea. Validated, then the operator checks: ConfigError for a
 // self-intersecting polygon, a box below ground (box_max_m z <= 0), a time limit shorter than
-// take-off and landing (2 * min_altitude_m / cruise_speed_mps + reserve_s), a home (start)
+// take-off and landing (the climb to and descent from min_altitude_m + reserve_s), a home (start)
 // outside the flight area, and with `survey` (plan without a prior, config --check) a start under
 // the box; each names the file and line of the key when the file sets it. `geo_use` ("for plan")
 // names a command whose output is geo-referenced: then the file must give home: (io::requireHome;

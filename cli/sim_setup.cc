@@ -127,8 +127,13 @@ void addSimFlags(CLI::App* sub, SimArgs& a, bool with_method_and_start) {
   }
   sub->add_option("--time-limit", a.time_limit_s, "Time limit t_max in seconds (mission.time_limit_s)");
   sub->add_option("--cruise-speed", a.cruise_speed_mps,
-                  "Cruise speed in m/s, also climb and descent (mission.cruise_speed_mps; default 5, "
-                  "compare: 1, MODEL's)");
+                  "Horizontal cruise speed in m/s (mission.cruise_speed_mps; default 5, compare: 1, MODEL's)");
+  sub->add_option("--climb-speed", a.climb_speed_mps,
+                  "Largest climb rate in m/s (mission.climb_speed_mps; default 2.5; 0 and compare: legs at "
+                  "the cruise speed along their 3-D length, MODEL's)");
+  sub->add_option("--descent-speed", a.descent_speed_mps,
+                  "Largest descent rate in m/s (mission.descent_speed_mps; default 1.5; 0 and compare: "
+                  "as --climb-speed)");
   sub->add_option("--views", a.views, "Viewpoint budget (mission.max_views)");
   sub->add_option("--seed", a.seed, "Random seed: the same seed repeats the same run (mission.seed)");
   sub->add_option("--size", a.image_size_px, "Simulated depth image size in pixels (camera.render_image_size_px)");
@@ -191,6 +196,8 @@ mission::Config effectiveConfig(const SimArgs& a, const io::Scene& scene, missio
   }
   if (a.time_limit_s) c.mission.time_limit_s = *a.time_limit_s;
   if (a.cruise_speed_mps) c.mission.cruise_speed_mps = *a.cruise_speed_mps;
+  if (a.climb_speed_mps) c.mission.climb_speed_mps = *a.climb_speed_mps;
+  if (a.descent_speed_mps) c.mission.descent_speed_mps = *a.descent_speed_mps;
   if (a.views) c.mission.max_views = *a.views;
   if (a.method) c.gain.model = *a.method;
   if (a.seed) c.mission.seed = *a.seed;

@@ -35,6 +35,8 @@ struct SimArgs {
   std::vector<double> start;  // x,y
   std::optional<double> time_limit_s;
   std::optional<double> cruise_speed_mps;
+  std::optional<double> climb_speed_mps;
+  std::optional<double> descent_speed_mps;
   std::optional<int> views;
   std::optional<std::string> method;
   std::optional<std::uint64_t> seed;

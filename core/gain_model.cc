@@ -10,19 +10,7 @@
 namespace vantage {
 
 void GainScratch::beginFrame(std::int64_t n) {
-  const auto words = static_cast<std::size_t>((n + 63) / 64);
-  if (visited.size() != words) {  // sized once per grid size: no allocation per frame afterwards
-    visited.assign(words, 0);
-    touched.resize(words);  // a word is listed once, when it turns non-zero
-    touched_count = 0;
-    return;
-  }
-  if (touched_count > words / 8) {
-    std::fill(visited.begin(), visited.end(), 0);
-  } else {
-    for (std::size_t k = 0; k < touched_count; ++k) visited[touched[k]] = 0;
-  }
-  touched_count = 0;
+  visited.assign(static_cast<std::size_t>((n + 63) / 64), 0);  // no allocation once sized
 }
 
 const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g) {
@@ -98,8 +86,6 @@ namespace {
 struct DenseSample {
   const VoxelGrid* g = nullptr;
   std::uint64_t* visited = nullptr;
-  std::uint32_t* touched = nullptr;  // GainScratch::touched
-  std::size_t* touched_count = nullptr;
   const Eigen::Vector3d* shift = nullptr;
   double res = 0.5;
   std::int64_t i = 0;
@@ -112,7 +98,6 @@ struct DenseSample {
     std::uint64_t& word = visited[i >> 6];
     const std::uint64_t bit = std::uint64_t{1} << (i & 63);
     if (word & bit) return false;
-    if (word == 0) touched[(*touched_count)++] = static_cast<std::uint32_t>(i >> 6);
     word |= bit;
     return true;
   }
@@ -213,8 +198,6 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   DenseSample s;
   s.g = &g;
   s.visited = scratch.visited.data();
-  s.touched = scratch.touched.data();
-  s.touched_count = &scratch.touched_count;
   s.shift = &f.shift_m;
   s.res = f.res;
   // The grid's bounds in the DDA frame: each ray is walked only from just before it enters the

@@ -23,11 +23,6 @@ namespace vantage {
 // not). Sized on first use; no allocation per call afterwards.
 struct GainScratch {
   std::vector<std::uint64_t> visited;
-  // The words of `visited` a frame made non-zero, touched[0 .. touched_count): a new frame clears
-  // those only, not n / 8 bytes (350 KiB per frame on a 100 m site, most of a screened frame's
-  // cost), unless they are many.
-  std::vector<std::uint32_t> touched;
-  std::size_t touched_count = 0;
   std::int64_t voxel_steps = 0;  // voxels fed to the gain logic since construction (statistics)
   // Starts a frame over n voxels: clears the visited bits.
   void beginFrame(std::int64_t n);

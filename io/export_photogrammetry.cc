@@ -47,14 +47,16 @@ void checkWaypoints(const mission::MissionPlan& plan, bool timed) {
   }
 }
 
-// Seconds of the step into waypoint j (> 0) spent moving: the leg at cruise speed, at most the
-// ETA step; the rest of the step is the hover at waypoint j (mission/timeline.h).
+// Seconds of the step into waypoint j (> 0) spent moving: the leg's flight time (the mission
+// clock, mission::legTimeS), at most the ETA step; the rest of the step is the hover at waypoint j
+// (mission/timeline.h).
 double movingS(const mission::MissionPlan& plan, std::size_t j) {
   const mission::Waypoint& a = plan.waypoints[j - 1];
   const mission::Waypoint& b = plan.waypoints[j];
   const double step_s = b.eta_s - a.eta_s;
   if (!(plan.cruise_speed_mps > 0) || !std::isfinite(plan.cruise_speed_mps)) return step_s;
-  return std::min(step_s, (b.position_m - a.position_m).norm() / plan.cruise_speed_mps);
+  return std::min(step_s, mission::legTimeS(a.position_m, b.position_m, plan.cruise_speed_mps, plan.climb_speed_mps,
+                                            plan.descent_speed_mps));
 }
 
 void addLegFrames(const mission::MissionPlan& plan, std::size_t num_views,

@@ -1,6 +1,7 @@
 #include "io/plan_io.h"
 
 #include <filesystem>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -95,6 +96,8 @@ std::string planJsonText(const mission::MissionPlan& plan) {
                {"start_m", vec3(plan.start_m)},
                {"time_limit_s", plan.time_limit_s},
                {"cruise_speed_mps", plan.cruise_speed_mps},
+               {"climb_speed_mps", plan.climb_speed_mps},
+               {"descent_speed_mps", plan.descent_speed_mps},
                {"t_critical_s", plan.t_critical_s},
                {"geofence_m", fence},
                {"max_altitude_m", plan.max_altitude_m},
@@ -127,6 +130,14 @@ mission::MissionPlan parsePlanJson(const std::string& text, const std::string& o
   plan.start_m = r.vector3(root, "start_m", "");
   plan.time_limit_s = r.number(root, "time_limit_s", "");
   plan.cruise_speed_mps = r.number(root, "cruise_speed_mps", "");
+  // Written since 2026-12-18; older plans flew every leg at the cruise speed (0: MODEL's clock).
+  for (auto [key, value] : {std::pair<const char*, double*>{"climb_speed_mps", &plan.climb_speed_mps},
+                            std::pair<const char*, double*>{"descent_speed_mps", &plan.descent_speed_mps}}) {
+    if (!root.contains(key)) continue;
+    *value = r.number(root, key, "");
+    if (!(*value >= 0 && *value <= 100))
+      r.fail(key, "must be in [0, 100] m/s, 0 for legs at the cruise speed (got " + formatValue(*value) + ")");
+  }
   plan.t_critical_s = r.number(root, "t_critical_s", "");
   plan.max_altitude_m = r.number(root, "max_altitude_m", "");
   // Written since 2026-12-17; older plans always ended with a return.

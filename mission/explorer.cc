@@ -246,8 +246,7 @@ struct Explorer::Impl {
     double t = t0_s;
     while (path.points_m.size() >= 2) {
       std::vector<std::int64_t> watch = freeVoxelsNear(grid, path, clearance());
-      const auto samples = samplePath(path, config.mission.cruise_speed_mps, config.camera.frame_rate_hz, t,
-                                      axis_xy, pitch_rad);
+      const auto samples = samplePath(path, config.mission, config.camera.frame_rate_hz, t, axis_xy, pitch_rad);
       bool rerouted = false;
       for (std::size_t k = 1; k < samples.size(); ++k) {  // sample 0 is where we already are
         integrateAt(samples[k].pose, samples[k].t_s);
@@ -255,7 +254,7 @@ struct Explorer::Impl {
         bool changed = false;
         for (std::int64_t i : watch) changed = changed || grid.state(i) != VoxelState::Free;
         if (!changed || k + 1 == samples.size()) continue;
-        const double arc_m = (samples[k].t_s - t) * config.mission.cruise_speed_mps;
+        const double arc_m = samples[k].arc_m;
         const geometry::Path rest = geometry::pathSuffix(path, arc_m);
         auto routes = routesOnMap();
         if (routes->pathValid(rest)) {
@@ -379,7 +378,7 @@ struct Explorer::Impl {
       }
       c.return_time_s = r.time_s;
     }
-    const double arrival = t_s + c.path_length_m / config.mission.cruise_speed_mps +
+    const double arrival = t_s + flightTimeS(costed, config.mission) +
                            (c.is_home ? 0.0 : config.mission.hover_per_view_s);
     if (!c.is_home && config.mission.return_guarantee &&
         arrival + c.return_time_s + config.mission.reserve_s > config.mission.time_limit_s) {
@@ -813,11 +812,9 @@ struct Explorer::Impl {
       result.leg_replans += f.replans;
       const bool reached = f.completed && (position_m - target).norm() < 1e-6;
       const double view_return_s = c.return_time_s;
-      timeline.fly(f.flown,
-                   [&](const Eigen::Vector3d& p) {
-                     return reached && (p - target).norm() < 1e-9 ? view_return_s : d.routes->returnFrom(p).time_s;
-                   },
-                   reached, !has_takeoff_waypoint);
+      const Timeline::TimeHome own = [&](const Eigen::Vector3d& p) { return d.routes->returnFrom(p).time_s; };
+      timeline.fly(f.flown, reached ? Timeline::viaTheView(f.flown, view_return_s, mo, own) : own, reached,
+                   !has_takeoff_waypoint);
       has_takeoff_waypoint = true;
       t_s = timeline.timeS();
       if (!reached) continue;  // the view was not reached: decide again from here

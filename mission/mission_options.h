@@ -1,6 +1,8 @@
 #pragma once
 // Mission settings: the box, the start, time, the flight area and the run's seed.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -11,6 +13,17 @@
 
 namespace vantage::mission {
 
+// Seconds to fly the straight leg a -> b (docs/model.md 26): the longer of the horizontal run at
+// `cruise` and the climb at `climb` or the descent at `descent` (m/s); with that rate 0, the
+// leg's 3-D length at `cruise` (MODEL 6).
+inline double legTimeS(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double cruise, double climb,
+                       double descent) {
+  const Eigen::Vector3d d = b - a;
+  const double rate = d.z() >= 0 ? climb : descent;
+  if (!(rate > 0)) return d.norm() / cruise;
+  return std::max(d.head<2>().norm() / cruise, std::abs(d.z()) / rate);
+}
+
 struct MissionOptions {
   Box box{Eigen::Vector3d(-14.5, -16.0, 0.0), Eigen::Vector3d(14.5, 16.0, 25.0)};  // paper 4.1 size
   Eigen::Vector3d start_m{0.0, -23.0, 0.0};  // ground point outside the box
@@ -20,6 +33,11 @@ struct MissionOptions {
   // it writes, tests/data/formats/qgc); MODEL 1's 1 m/s (the paper gives none) is
   // kModelCruiseSpeedMps, which compare and bench use (docs/model.md 25).
   double cruise_speed_mps = 5.0;
+  // Climb and descent limits (docs/model.md 26): a leg takes the longer of its horizontal run at
+  // cruise speed and its climb or descent at these; 2.5 and 1.5 m/s are ArduCopter's defaults
+  // (WPNAV_SPEED_UP, WPNAV_SPEED_DN). 0: MODEL's clock, the leg's 3-D length at cruise speed.
+  double climb_speed_mps = 2.5;
+  double descent_speed_mps = 1.5;
   double hover_per_view_s = 0.0;          // added to the mission clock at each viewpoint
   double takeoff_altitude_m = 0.0;        // 0: climb to the first candidate's height
   bool return_guarantee = true;           // MODEL 6 Decision: drop candidates that break t_max
@@ -43,6 +61,18 @@ struct MissionOptions {
 
   double leadS() const { return lead_fraction * time_limit_s; }
 
+  // Seconds to fly the straight leg a -> b (docs/model.md 26): the longer of the horizontal run at
+  // cruise speed and the climb or descent at its rate; with that rate 0, the 3-D length at cruise
+  // speed (MODEL 6).
+  double legTimeS(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    return mission::legTimeS(a, b, cruise_speed_mps, climb_speed_mps, descent_speed_mps);
+  }
+  // MODEL's clock, for compare and bench: everything at kModelCruiseSpeedMps along the 3-D path.
+  void useModelSpeeds() {
+    cruise_speed_mps = kModelCruiseSpeedMps;
+    climb_speed_mps = descent_speed_mps = 0.0;
+  }
+
   void validate() const {
     box.validate("mission.box");
     requireFinite("mission.start_m", start_m);
@@ -56,6 +86,10 @@ struct MissionOptions {
     requireRange("mission.max_views", max_views, 1, 100000);
     requirePositive("mission.cruise_speed_mps", cruise_speed_mps);
     requireAtMost("mission.cruise_speed_mps", cruise_speed_mps, 100.0, "m/s (360 km/h)");
+    requireNonNegative("mission.climb_speed_mps", climb_speed_mps);
+    requireAtMost("mission.climb_speed_mps", climb_speed_mps, 100.0, "m/s (360 km/h)");
+    requireNonNegative("mission.descent_speed_mps", descent_speed_mps);
+    requireAtMost("mission.descent_speed_mps", descent_speed_mps, 100.0, "m/s (360 km/h)");
     requireNonNegative("mission.hover_per_view_s", hover_per_view_s);
     requireAtMost("mission.hover_per_view_s", hover_per_view_s, 3600.0, "s (1 h)");
     requireNonNegative("mission.takeoff_altitude_m", takeoff_altitude_m);
@@ -87,7 +121,11 @@ struct MissionOptions {
     v("time_limit_s", time_limit_s, "t_max: the vehicle must be home by then");
     v("max_views", max_views, "viewpoint budget");
     v("cruise_speed_mps", cruise_speed_mps,
-      "v, cruise speed, also climb and descent (5: QGroundControl's multirotor default; MODEL's is 1)");
+      "v, horizontal cruise speed (5: QGroundControl's multirotor default; MODEL's is 1)");
+    v("climb_speed_mps", climb_speed_mps,
+      "largest climb rate (2.5: ArduCopter's WPNAV_SPEED_UP); 0: legs take their 3-D length at cruise speed (MODEL)");
+    v("descent_speed_mps", descent_speed_mps,
+      "largest descent rate (1.5: ArduCopter's WPNAV_SPEED_DN); 0: legs take their 3-D length at cruise speed (MODEL)");
     v("hover_per_view_s", hover_per_view_s, "hover time added at each viewpoint");
     v("takeoff_altitude_m", takeoff_altitude_m, "vertical take-off height; 0 = first view's height");
     v("return_guarantee", return_guarantee, "drop candidates from which home is out of time");

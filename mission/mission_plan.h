@@ -51,6 +51,8 @@ struct MissionPlan {
   Eigen::Vector3d start_m = Eigen::Vector3d::Zero();  // local position of home
   double time_limit_s = 0.0;
   double cruise_speed_mps = 1.0;
+  double climb_speed_mps = 0.0;    // MissionOptions' climb and descent rates (0: MODEL's clock)
+  double descent_speed_mps = 0.0;
   double t_critical_s = 0.0;        // the first decision time at which T(t) became 1 (or limit)
   std::vector<Eigen::Vector2d> geofence_m;  // local polygon; empty = the box's footprint
   double max_altitude_m = 120.0;

@@ -62,12 +62,13 @@ void checkSite(const MissionOptions& m, const std::vector<Eigen::Vector2d>& poly
         "mission.box_max_m",
         "mission.box_max_m = " + formatValue(m.box.max_m) +
             ": the box is below ground (its top must be above z = 0, the home's height)");
-  const double minimum_s = 2.0 * m.min_altitude_m / m.cruise_speed_mps + m.reserve_s;
+  const Eigen::Vector3d up(0, 0, m.min_altitude_m);
+  const double minimum_s = m.legTimeS(Eigen::Vector3d::Zero(), up) + m.legTimeS(up, Eigen::Vector3d::Zero()) + m.reserve_s;
   if (m.time_limit_s < minimum_s)
     throw ConfigError("mission.time_limit_s",
                       "mission.time_limit_s = " + formatValue(m.time_limit_s) +
-                          ": shorter than take-off and landing (2 * mission.min_altitude_m / "
-                          "mission.cruise_speed_mps + mission.reserve_s = " +
+                          ": shorter than take-off and landing (the climb to and descent from "
+                          "mission.min_altitude_m + mission.reserve_s = " +
                           formatValue(minimum_s) + " s)");
   FlightArea area;
   area.polygon_m = polygon_m;

@@ -28,7 +28,7 @@ Box structureBoxFromArea(const std::vector<Eigen::Vector2d>& polygon_m, const Ei
 double areaInsetM(const Config& config);
 
 // The operator checks of a site: ConfigError for a box below ground (box_max_m z <= 0), a time
-// limit shorter than take-off and landing (2 * min_altitude_m / cruise_speed_mps + reserve_s),
+// limit shorter than take-off and landing (the climb to and descent from min_altitude_m + reserve_s),
 // a start (home) outside the flight area `polygon_m` (fewer than 3 points: none).
 void checkSite(const MissionOptions& mission, const std::vector<Eigen::Vector2d>& polygon_m);
 

@@ -13,6 +13,7 @@
 #include "mission/routing.h"
 #include "mission/site.h"
 #include "mission/timeline.h"
+#include "mission/time_model.h"
 
 namespace vantage::mission {
 
@@ -81,12 +82,13 @@ MissionPlan initialSurvey(const Config& config, const std::vector<Eigen::Vector2
       ++no_return;
       continue;
     }
-    const double arrive_s = timeline.timeS() + pr.path.lengthM() / mo.cruise_speed_mps + mo.hover_per_view_s;
+    const double arrive_s = timeline.timeS() + flightTimeS(pr.path, mo) + mo.hover_per_view_s;
     if (mo.return_guarantee && arrive_s + back.time_s + mo.reserve_s > mo.time_limit_s) {
       out_of_time = true;
       break;
     }
-    timeline.fly(pr.path, timeHomeOn(router), true, first);  // the first leg starts with the take-off climb
+    // The first leg starts with the take-off climb.
+    timeline.fly(pr.path, Timeline::viaTheView(pr.path, back.time_s, mo, timeHomeOn(router)), true, first);
     first = false;
     ++views;
   }
@@ -130,8 +132,9 @@ MissionPlan remainingPlan(const Config& config, const std::vector<Eigen::Vector2
     } else {
       pr = router.pathTo(timeline.position(), v.pose.position_m);
     }
-    if (!pr.reachable || !router.returnFrom(v.pose.position_m).planned) break;
-    timeline.fly(pr.path, timeHomeOn(router), true);
+    const Router::Return view_back = router.returnFrom(v.pose.position_m);
+    if (!pr.reachable || !view_back.planned) break;
+    timeline.fly(pr.path, Timeline::viaTheView(pr.path, view_back.time_s, config.mission, timeHomeOn(router)), true);
   }
   const Router::Return back = router.returnFrom(timeline.position());
   if (!back.planned) throw PlanningError("no return home can be planned from " +

@@ -1,6 +1,9 @@
 #pragma once
-// The mission clock (MODEL 6): time is distance flown at cruise speed (climb and descent too)
-// plus a hover per viewpoint.
+// The mission clock (MODEL 6, docs/model.md 26): each straight leg takes the longer of its
+// horizontal run at cruise speed and its climb or descent at the vertical rates (MODEL's 3-D
+// length at cruise speed when those are 0), plus a hover per viewpoint.
+
+#include <cstddef>
 
 #include <Eigen/Core>
 
@@ -9,9 +12,11 @@
 
 namespace vantage::mission {
 
-// Seconds to fly `path` at cruise speed.
+// Seconds to fly `path`: the sum of its legs' MissionOptions::legTimeS.
 inline double flightTimeS(const geometry::Path& path, const MissionOptions& o) {
-  return path.lengthM() / o.cruise_speed_mps;
+  double t = 0;
+  for (std::size_t i = 1; i < path.points_m.size(); ++i) t += o.legTimeS(path.points_m[i - 1], path.points_m[i]);
+  return t;
 }
 
 }  // namespace vantage::mission

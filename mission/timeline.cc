@@ -5,6 +5,7 @@
 #include "core/camera.h"
 #include "core/cost.h"
 #include "mission/routing.h"
+#include "mission/time_model.h"
 
 namespace vantage::mission {
 
@@ -17,6 +18,8 @@ Timeline::Timeline(const Config& config, const std::vector<Eigen::Vector2d>& geo
   plan_.start_m = config.mission.start_m;
   plan_.time_limit_s = config.mission.time_limit_s;
   plan_.cruise_speed_mps = config.mission.cruise_speed_mps;
+  plan_.climb_speed_mps = config.mission.climb_speed_mps;
+  plan_.descent_speed_mps = config.mission.descent_speed_mps;
   plan_.max_altitude_m = config.mission.max_altitude_m;
   plan_.camera_axis_xy_m = axis_xy_;
   plan_.leg_frame_rate_hz = config.camera.record_legs ? config.camera.frame_rate_hz : 0.0;
@@ -46,7 +49,7 @@ void Timeline::startInFlight(const Eigen::Vector3d& p, double t_s, double time_h
 void Timeline::moveTo(const Eigen::Vector3d& p) {
   const double leg_m = (p - position_).norm();
   d_m_ += leg_m;
-  t_s_ += leg_m / mission_.cruise_speed_mps;
+  t_s_ += mission_.legTimeS(position_, p);
   position_ = p;
 }
 
@@ -65,20 +68,34 @@ void Timeline::fly(const geometry::Path& path, const TimeHome& time_home, bool v
   }
 }
 
+Timeline::TimeHome Timeline::viaTheView(const geometry::Path& path, double view_return_s, const MissionOptions& o,
+                                        TimeHome own) {
+  const std::vector<Eigen::Vector3d>& pts = path.points_m;
+  std::vector<double> on_s(pts.size(), 0.0);  // on_s[i]: from pts[i] to the view, then home
+  if (!pts.empty()) on_s.back() = view_return_s;
+  for (std::size_t i = pts.size(); i-- > 1;) on_s[i - 1] = on_s[i] + o.legTimeS(pts[i - 1], pts[i]);
+  return [pts, on_s, own = std::move(own)](const Eigen::Vector3d& p) {
+    for (std::size_t i = pts.size(); i-- > 0;) {
+      if (pts[i] != p) continue;
+      return i + 1 == pts.size() ? on_s[i] : std::min(own(p), on_s[i]);
+    }
+    return own(p);
+  };
+}
+
 void Timeline::takeoffTo(const Eigen::Vector3d& p) {
   moveTo(p);
-  add(WaypointKind::Takeoff, p, (p - mission_.start_m).norm() / mission_.cruise_speed_mps, false);
+  add(WaypointKind::Takeoff, p, mission_.legTimeS(p, mission_.start_m), false);
 }
 
 void Timeline::land(const geometry::Path& return_path) {
   const auto& pts = return_path.points_m;
-  double rest_m = return_path.lengthM();  // the remaining return from the current point
+  double rest_s = flightTimeS(return_path, mission_);  // the remaining return from the current point
   for (std::size_t i = 1; i < pts.size(); ++i) {
-    rest_m -= (pts[i] - pts[i - 1]).norm();
+    rest_s -= mission_.legTimeS(pts[i - 1], pts[i]);
     moveTo(pts[i]);
     const bool last = i + 1 == pts.size();
-    add(last ? WaypointKind::Land : WaypointKind::Transit, pts[i],
-        last ? 0.0 : std::max(0.0, rest_m) / mission_.cruise_speed_mps, false);
+    add(last ? WaypointKind::Land : WaypointKind::Transit, pts[i], last ? 0.0 : std::max(0.0, rest_s), false);
   }
 }
 

@@ -27,6 +27,13 @@ class Timeline {
 
   // Seconds home from a point of a leg (a planned return; +infinity when none).
   using TimeHome = std::function<double(const Eigen::Vector3d&)>;
+  // The time home of the points of `path`, a leg that reaches its view (the last point, whose
+  // return takes view_return_s): a point's own return (`own`), or flying on along the leg to the
+  // view and home from there, whichever is shorter. Both are planned and clear; the second keeps
+  // every point of the leg within the view's return guarantee, which its own return, level to
+  // above home and then down, need not be (docs/model.md 26). Points not on `path`: `own`.
+  static TimeHome viaTheView(const geometry::Path& path, double view_return_s, const MissionOptions& o,
+                             TimeHome own);
   // Appends `path` (first point = the current position): its interior points become transits
   // (the first one the take-off when `takeoff`), its end a view (camera trigger, then the hover)
   // when `view_at_end`, else a transit.

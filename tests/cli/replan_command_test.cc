@@ -274,8 +274,8 @@ INSTANTIATE_TEST_SUITE_P(
             "mission.box_max_m = [5, 5, 0]: the box is below ground (its top must be above z = 0, "
             "the home's height)"},
         BadMission{"short_time_limit", "mission:\n  time_limit_s: 20.0\n", 6,
-                   "mission.time_limit_s = 20: shorter than take-off and landing (2 * "
-                   "mission.min_altitude_m / mission.cruise_speed_mps + mission.reserve_s = 30.8 s)"},
+                   "mission.time_limit_s = 20: shorter than take-off and landing (the climb to and "
+                   "descent from mission.min_altitude_m + mission.reserve_s = 32.1333 s)"},  // 2 m at 2.5 and 1.5 m/s, 30 s
         BadMission{
             "home_outside_area",
             // A 0.002 degree square about 1 km north of home.

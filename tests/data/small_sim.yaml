@@ -3,4 +3,6 @@
 gain:
   balance: per_decision
 mission:
-  cruise_speed_mps: 1.0  # MODEL's 1 m/s: the time limits of the tests are set for it
+  cruise_speed_mps: 1.0  # MODEL's 1 m/s along the path: the time limits of the tests are set for it
+  climb_speed_mps: 0.0
+  descent_speed_mps: 0.0

@@ -317,34 +317,39 @@ TEST(Photogrammetry, LegFramesAtTheFrameRate) {
 TEST(Photogrammetry, TimelinePlansCarryTheAxisAndTheHover) {
   mission::Config config;
   config.mission.cruise_speed_mps = 2.0;
+  config.mission.climb_speed_mps = 2.0;
+  config.mission.descent_speed_mps = 1.0;  // slower down than up (docs/model.md 26)
   config.mission.hover_per_view_s = 3.0;
   config.camera.record_legs = true;
   config.camera.frame_rate_hz = 2.0;
   const std::vector<Eigen::Vector2d> fence = {{-50, -50}, {50, -50}, {50, 50}, {-50, 50}};
   mission::Timeline timeline(config, fence);
-  timeline.takeoffTo({0, -23, 10});  // 5 s
+  timeline.takeoffTo({0, -23, 10});  // 10 m up at 2 m/s: 5 s
   geometry::Path leg;
   leg.points_m = {{0, -23, 10}, {10, -23, 10}};  // arrive at 10 s, hover until 13 s
   timeline.fly(
       leg, [](const Eigen::Vector3d&) { return 0.0; }, true);
   geometry::Path back;
-  back.points_m = {{10, -23, 10}, {10, -23, 0}};  // land at 18 s
+  back.points_m = {{10, -23, 10}, {10, -23, 0}};  // 10 m down at 1 m/s: land at 23 s
   timeline.land(back);
   const mission::MissionPlan plan = timeline.finish(timeline.criticalTimeFromWaypoints());
   EXPECT_EQ(plan.camera_axis_xy_m, config.mission.box.center().head<2>());
   EXPECT_EQ(plan.leg_frame_rate_hz, 2.0);
+  EXPECT_EQ(plan.descent_speed_mps, 1.0);
   EXPECT_EQ(plan.waypoints[1].eta_s, 13.0);
+  EXPECT_EQ(plan.waypoints.back().eta_s, 23.0);
   const std::vector<CameraShot> shots = cameraShots(plan);
-  ASSERT_EQ(shots.size(), 26u + 1u);  // frames 5, 5.5, ..., 17.5 and the photo
+  ASSERT_EQ(shots.size(), 36u + 1u);  // frames 5, 5.5, ..., 22.5 and the photo
   EXPECT_EQ(shots[10].kind, ShotKind::View);
   EXPECT_EQ(shots[10].time_s, 10.0);
   // 7.5 s: (5, -23, 10) facing the box centre (0, 0).
   EXPECT_LT((shots[5].enu_m - Eigen::Vector3d(5, 0, 10)).norm(), 1e-12);
   EXPECT_NEAR(angleDiff(shots[5].yaw_rad, std::atan2(23.0, -5.0)), 0.0, 1e-12);
   EXPECT_NEAR(shots[5].pitch_rad, degToRad(45), 1e-12);
-  // 15.5 s: half way down.
-  EXPECT_EQ(shots.back().time_s, 17.5);
-  EXPECT_LT((shots[22].enu_m - Eigen::Vector3d(10, 0, 5)).norm(), 1e-12);
+  // 18 s: half way down (the descent's 10 s, not 10 m at the cruise speed's 5 s).
+  EXPECT_EQ(shots.back().time_s, 22.5);
+  EXPECT_EQ(shots[27].time_s, 18.0);
+  EXPECT_LT((shots[27].enu_m - Eigen::Vector3d(10, 0, 5)).norm(), 1e-12);
   config.camera.record_legs = false;
   EXPECT_EQ(mission::Timeline(config, fence).finish(0).leg_frame_rate_hz, 0.0);
 }

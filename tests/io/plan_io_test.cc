@@ -97,6 +97,32 @@ TEST(PlanIo, OlderPlansWithoutAxisOrFrameRateLoad) {
   }
 }
 
+// The vertical rates (docs/model.md 26) survive the round trip; plans written before them load
+// with 0 (legs at the cruise speed, as they were timed); a bad rate names its key.
+TEST(PlanIo, TheClimbAndDescentRatesSurviveTheRoundTripAndMayBeAbsent) {
+  mission::MissionPlan plan = test::squarePlan();
+  plan.climb_speed_mps = 2.5;
+  plan.descent_speed_mps = 1.5;
+  const mission::MissionPlan back = parsePlanJson(planJsonText(plan), "plan.json");
+  EXPECT_EQ(back.climb_speed_mps, 2.5);
+  EXPECT_EQ(back.descent_speed_mps, 1.5);
+  EXPECT_EQ(planJsonText(back), planJsonText(plan));
+  std::string text = planJsonText(plan);
+  text = std::regex_replace(text, std::regex("\\s*\"(climb|descent)_speed_mps\": [0-9.]+,"), "");
+  ASSERT_EQ(text.find("_speed_mps\": 1.5"), std::string::npos);
+  const mission::MissionPlan old = parsePlanJson(text, "plan.json");
+  EXPECT_EQ(old.climb_speed_mps, 0.0);
+  EXPECT_EQ(old.descent_speed_mps, 0.0);
+  plan.descent_speed_mps = -1.0;
+  try {
+    parsePlanJson(planJsonText(plan), "p/plan.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "p/plan.json: descent_speed_mps must be in [0, 100] m/s, 0 for legs at the cruise speed (got -1)");
+  }
+}
+
 TEST(PlanIo, AReturnThatWasNotPlannedSurvivesTheRoundTrip) {
   mission::MissionPlan plan = test::squarePlan();
   plan.waypoints.pop_back();

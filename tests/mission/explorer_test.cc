@@ -52,7 +52,7 @@ Config smallConfig() {
   c.camera.render_image_size_px = 32;
   c.camera.frame_rate_hz = 1.0;
   // MODEL's 1 m/s: a frame every metre, and the time limits below are set for it.
-  c.mission.cruise_speed_mps = MissionOptions::kModelCruiseSpeedMps;
+  c.mission.useModelSpeeds();  // MODEL 6's clock: the time limits below are set for 1 m/s along the path
   c.candidates.count = 24;
   c.gain.rays_per_axis = 16;  // the default balance (per_decision) does not depend on the ray count
   return c;
@@ -149,6 +149,8 @@ Config scaledConfig(Config c, double k) {
   c.mission.box.max_m *= k;
   c.mission.start_m *= k;
   c.mission.cruise_speed_mps *= k;
+  c.mission.climb_speed_mps *= k;
+  c.mission.descent_speed_mps *= k;
   c.mission.landing_tolerance_m *= k;
   c.mission.min_altitude_m *= k;
   c.mission.max_altitude_m *= k;
@@ -454,6 +456,47 @@ TEST(Explorer, ShortTimeLimitReturnsHomeBeforeTheLimit) {
     EXPECT_NEAR(w.margin_s, c.mission.time_limit_s - (w.eta_s + w.time_home_s), 1e-9);
     EXPECT_GE(w.margin_s, -1e-6);
   }
+}
+
+// With slow climbs and descents (docs/model.md 26) the same promise holds: each waypoint's ETA is
+// the sum of its legs' times, the longer of the horizontal run at cruise speed and the climb or
+// descent at its rate, computed here from the waypoints alone; the slow final descent is in every
+// waypoint's time home, so the vehicle still lands before the limit. The descent from the view
+// above the start takes its height / 0.25 m/s.
+TEST(Explorer, SlowClimbsAndDescentsAreTimedAndTheLandingStillBeatsTheLimit) {
+  Config c = timeLimited(120);
+  c.mission.climb_speed_mps = 0.5;
+  c.mission.descent_speed_mps = 0.25;
+  SyntheticSensor sensor(building(), c.camera);
+  const MissionResult r = Explorer(c, sensor, {}, 2).run();
+  EXPECT_EQ(r.status, MissionStatus::ReturnedHome) << r.reason;
+  ASSERT_TRUE(r.landed) << r.reason;
+  EXPECT_LE(r.landing_time_s, c.mission.time_limit_s);
+  Eigen::Vector3d at = c.mission.start_m;
+  double eta_s = 0, climbed_m = 0;
+  for (const auto& w : r.plan.waypoints) {
+    const Eigen::Vector3d d = w.position_m - at;
+    const double rate = d.z() >= 0 ? 0.5 : 0.25;
+    eta_s += std::max(d.head<2>().norm() / c.mission.cruise_speed_mps, std::abs(d.z()) / rate);
+    climbed_m += std::max(0.0, d.z());
+    at = w.position_m;
+    EXPECT_NEAR(w.eta_s, eta_s, 1e-6);
+    EXPECT_GE(w.margin_s, -1e-6) << "kind " << static_cast<int>(w.kind) << " at " << w.position_m.transpose()
+                                 << " eta " << w.eta_s << " home " << w.time_home_s;
+  }
+  EXPECT_GT(climbed_m, 2.0);  // the test is not vacuous: there were climbs to time
+  const auto& wps = r.plan.waypoints;
+  ASSERT_GE(wps.size(), 2u);
+  const double drop_m = wps[wps.size() - 2].position_m.z() - wps.back().position_m.z();
+  EXPECT_GT(drop_m, 1.0);
+  EXPECT_NEAR(wps.back().eta_s - wps[wps.size() - 2].eta_s, drop_m / 0.25, 1e-6);
+  // The same mission at MODEL's clock lands earlier: the rates cost time.
+  Config model = timeLimited(120);
+  SyntheticSensor sensor2(building(), model.camera);
+  const MissionResult m = Explorer(model, sensor2, {}, 2).run();
+  EXPECT_TRUE(m.landed);
+  EXPECT_EQ(r.views.front().pose.position_m, m.views.front().pose.position_m);  // the same first choice
+  EXPECT_GT(r.views.front().mission_time_s, m.views.front().mission_time_s);
 }
 
 // T(t) latches at t_critical = t_max - t_return - t_reserve - t_lead (MODEL 6): the views after

@@ -17,7 +17,7 @@ Config surveyConfig() {
   c.mission.max_views = 12;
   c.mission.time_limit_s = 400;
   c.mission.hover_per_view_s = 2.0;
-  c.mission.cruise_speed_mps = MissionOptions::kModelCruiseSpeedMps;  // the limits below are set for 1 m/s
+  c.mission.useModelSpeeds();  // the limits below are set for 1 m/s along the path (MODEL 6)
   c.candidates.count = 12;
   return c;
 }
