@@ -130,7 +130,7 @@ mission::MissionPlan parsePlanJson(const std::string& text, const std::string& o
   plan.start_m = r.vector3(root, "start_m", "");
   plan.time_limit_s = r.number(root, "time_limit_s", "");
   plan.cruise_speed_mps = r.number(root, "cruise_speed_mps", "");
-  // Written since 2026-12-18; older plans flew every leg at the cruise speed (0: MODEL's clock).
+  // Written since 2026-12-17 (evening); older plans flew every leg at the cruise speed (0: MODEL's clock).
   for (auto [key, value] : {std::pair<const char*, double*>{"climb_speed_mps", &plan.climb_speed_mps},
                             std::pair<const char*, double*>{"descent_speed_mps", &plan.descent_speed_mps}}) {
     if (!root.contains(key)) continue;
