@@ -198,6 +198,8 @@ Command addBenchCommand(CLI::App& app) {
                 out["decision_ms_median"] = io::percentile(d, 50.0);
                 out["decision_ms_p90"] = io::percentile(d, 90.0);
                 out["decisions"] = d.size();
+                const Box& b = c.mission.box;  // where they were decided (--box or the standard one)
+                out["decision_box_m"] = {b.min_m.x(), b.min_m.y(), b.min_m.z(), b.max_m.x(), b.max_m.y(), b.max_m.z()};
                 out["decision_frames_median"] = io::percentile(frames, 50.0);  // predicted frames scored
                 // gain.evaluation screened against exhaustive on the same candidates.
                 out["decision_ms_median_exhaustive"] = io::percentile(exhaustive, 50.0);

@@ -106,6 +106,17 @@ TEST(Cli, BenchRunsOnAMeshFile) {
   EXPECT_NE(bundled.out.find("scene \"gz_house_1\" is bundled"), std::string::npos) << bundled.out;
 }
 
+// --box moves the mission benchmark into the given box (one decision on a small glTF scene).
+TEST(Cli, BenchDecidesInTheBoxItIsGiven) {
+  const Outcome r = runVantage("bench --scene " + std::string(VANTAGE_TEST_DATA_DIR) +
+                               "/gltf/three_boxes.glb --box -6,-6,0,6,6,6 --decisions 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"decision_box_m\": [\n    -6.0,\n    -6.0,\n    0.0,\n    6.0,\n    6.0,\n    6.0\n  ]"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\"decisions\": 1,"), std::string::npos);
+}
+
 TEST(Cli, BenchRefusesABadBoxBeforeMeasuring) {
   const Outcome r = runVantage("bench --box 0,0,0,-1,1,1");
   EXPECT_EQ(r.code, 2);
