@@ -168,9 +168,10 @@ std::vector<Eigen::Vector3d> circleStarts(const Box& box, double hull_offset_m, 
 }
 
 void warnIfBeyondBox(const io::Scene& scene, const mission::Config& config) {
-  const std::string note =
-      mission::structureBeyondBoxNote(scene.mesh_bounds, config.mission.box, config.map.voxel_size_m);
-  if (!note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
+  for (const std::string& note :
+       {mission::structureBeyondBoxNote(scene.mesh_bounds, config.mission.box, config.map.voxel_size_m),
+        mission::boxAboveStructureNote(std::min(scene.mesh_bounds.max_m.z(), config.mission.box.max_m.z()), config)})
+    if (!note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
 }
 
 mission::Config effectiveConfig(const SimArgs& a, const io::Scene& scene, mission::Config c) {

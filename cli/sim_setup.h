@@ -60,7 +60,7 @@ void addSimFlags(CLI::App* sub, SimArgs& args, bool with_method_and_start);
 mission::Config effectiveConfig(const SimArgs& args, const io::Scene& scene, mission::Config defaults = {});
 
 // Prints mission::structureBeyondBoxNote's warning to stderr when the scene reaches beyond the
-// mission's box.
+// mission's box, and mission::boxAboveStructureNote's when the box's top is too far above it.
 void warnIfBeyondBox(const io::Scene& scene, const mission::Config& config);
 
 // --box's six numbers xmin,ymin,zmin,xmax,ymax,zmax as a box; ConfigError naming --box when they

@@ -107,4 +107,26 @@ std::string structureBeyondBoxNote(const Box& structure, const Box& box, double 
          "may pass through it: grow the box (--box or mission.box_*) to take it in";
 }
 
+std::string boxAboveStructureNote(double structure_top_z, const Config& config) {
+  const CameraOptions& cam = config.camera;
+  const double top_m = config.mission.box.max_m.z();
+  const double hull_top_m = top_m + config.hull.offset_m;
+  const double steepest_rad = std::min(kPi / 2, degToRad(cam.mount_pitch_deg + 0.5 * cam.fov_deg));
+  const double sine = std::sin(steepest_rad);
+  if (!(sine > 0)) return "";  // the camera never looks down
+  const double reach_m = (hull_top_m - structure_top_z) / sine;
+  if (!(reach_m > cam.max_range_m)) return "";
+  const double largest_top_m = structure_top_z + cam.max_range_m * sine - config.hull.offset_m;
+  char text[640];
+  std::snprintf(text, sizeof text,
+                "warning: the box's top (z = %.2f m) is %.2f m above the structure's (%.2f m): from the hull's "
+                "top (z = %.2f m) the camera's steepest ray (%.0f deg down) meets the structure's top at "
+                "%.2f m, beyond camera.max_range_m = %.2f m, so views up there see nothing while the "
+                "unknown air promises gain; a box top of at most %.2f m avoids it (--box or "
+                "mission.box_max_m)",
+                top_m, top_m - structure_top_z, structure_top_z, hull_top_m, radToDeg(steepest_rad), reach_m,
+                cam.max_range_m, largest_top_m);
+  return text;
+}
+
 }  // namespace vantage::mission

@@ -42,4 +42,12 @@ void checkStartOutsideBox(const MissionOptions& mission);
 // it. Names each face crossed and by how much; "" when none is.
 std::string structureBeyondBoxNote(const Box& structure, const Box& box, double tolerance_m);
 
+// What the operator should know when the box's top is so far above the structure's top
+// (`structure_top_z`) that from the hull's top (the box top + hull.offset_m) the camera's
+// steepest ray (camera.mount_pitch_deg + fov_deg / 2 below horizontal, at most straight down)
+// meets nothing within camera.max_range_m: views up there see no surface, so their frames change
+// nothing (a depth camera returns nothing beyond its range), while the unknown air keeps
+// promising gain. Names the largest box top that avoids it; "" when there is no such problem.
+std::string boxAboveStructureNote(double structure_top_z, const Config& config);
+
 }  // namespace vantage::mission

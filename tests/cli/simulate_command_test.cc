@@ -234,6 +234,18 @@ TEST(SimulateCommand, WarnsWhenTheSceneReachesBeyondTheBox) {
                                     "--candidates 20 --rays 16 -q --out " + dir + "_default");
   EXPECT_EQ(inside.code, 0) << inside.out;
   EXPECT_EQ(inside.out.find("reaches beyond the box"), std::string::npos) << inside.out;
+  EXPECT_EQ(inside.out.find("above the structure's"), std::string::npos) << inside.out;  // extents + 2 m
+}
+
+// A box far taller than the house (the paper's 25 m over a 7.7 m roof): the operator is told that
+// the hull's top sees nothing within the camera's range, and which top avoids it.
+TEST(SimulateCommand, WarnsWhenTheBoxTopIsOutOfTheCamerasReach) {
+  const std::string dir = testing::TempDir() + "/sim_tall";
+  const Outcome r = runVantage("simulate --scene gz_house_1 --box -14.5,-16,0,14.5,16,25 --views 1 --size 32 "
+                               "--frame-rate 2 --candidates 20 --rays 16 -q --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: the box's top (z = 25.00 m) is "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a box top of at most "), std::string::npos) << r.out;
 }
 
 TEST(SimulateCommand, BadSceneAndBadFlags) {

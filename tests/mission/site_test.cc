@@ -84,5 +84,26 @@ TEST(StructureBeyondBox, NamesEachFaceCrossedAndByHowMuch) {
             "through it: grow the box (--box or mission.box_*) to take it in");
 }
 
+// The bench's box (top 25 m) over a 7.7 m house: the hull's top at 30 m, the steepest ray 45 + 43
+// = 88 deg down meets the roof at 22.3 / sin 88 deg = 22.31 m, beyond the 20 m range; a top of at
+// most 7.7 + 20 sin 88 deg - 5 = 22.69 m avoids it. A 22 m top (roof at 19.31 m) is fine.
+TEST(BoxAboveStructure, WarnsWhenTheHullsTopSeesNothingWithinRange) {
+  Config c;
+  c.mission.box = Box{Eigen::Vector3d(-14.5, -16, 0), Eigen::Vector3d(14.5, 16, 25)};
+  EXPECT_EQ(boxAboveStructureNote(7.7, c),
+            "warning: the box's top (z = 25.00 m) is 17.30 m above the structure's (7.70 m): from the hull's "
+            "top (z = 30.00 m) the camera's steepest ray (88 deg down) meets the structure's top at 22.31 m, "
+            "beyond camera.max_range_m = 20.00 m, so views up there see nothing while the unknown air "
+            "promises gain; a box top of at most 22.69 m avoids it (--box or mission.box_max_m)");
+  c.mission.box.max_m.z() = 22.0;
+  EXPECT_EQ(boxAboveStructureNote(7.7, c), "");
+  // A top of 22.695 m leaves 19.995 m to the roof: at 88 deg the ray is 20.007 m long, beyond the
+  // range; a camera pitched 80 deg down sees straight down, 19.995 m, within it.
+  c.mission.box.max_m.z() = 22.695;
+  EXPECT_NE(boxAboveStructureNote(7.7, c), "");
+  c.camera.mount_pitch_deg = 80;
+  EXPECT_EQ(boxAboveStructureNote(7.7, c), "");
+}
+
 }  // namespace
 }  // namespace vantage::mission
