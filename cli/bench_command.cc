@@ -160,9 +160,9 @@ Command addBenchCommand(CLI::App& app) {
             if (!args->skip_decisions && args->decisions > 0) {
               mission::Config c;
               const Eigen::Vector3d centre = s.mesh_bounds.center();
-              c.mission.box.min_m = Eigen::Vector3d(centre.x() - 14.5, centre.y() - 16.0, 0.0);
-              c.mission.box.max_m = Eigen::Vector3d(centre.x() + 14.5, centre.y() + 16.0, 25.0);
-              if (own_box) c.mission.box = mission_box;
+              const Box standard{Eigen::Vector3d(centre.x() - 14.5, centre.y() - 16.0, 0.0),
+                                 Eigen::Vector3d(centre.x() + 14.5, centre.y() + 16.0, 25.0)};
+              c.mission.box = own_box ? mission_box : standard;
               c.mission.start_m = defaultStart(c.mission.box, c.hull.offset_m);
               c.mission.max_views = args->decisions;
               c.mission.useModelSpeeds();  // MODEL 6: 1 m/s along the 3-D path

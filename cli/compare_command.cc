@@ -47,7 +47,7 @@ Command addCompareCommand(CLI::App& app) {
             mission::Config paper;  // MODEL 1's cruise speed unless the mission file sets one
             paper.mission.useModelSpeeds();
             mission::Config base = effectiveConfig(args->sim, scene, paper);
-            warnIfBeyondBox(scene, base);
+            warnAboutTheBox(scene, base);
             base.mission.time_cost = false;         // MODEL 10: time-dependent cost off
             base.mission.return_guarantee = false;  // the paper's comparison runs without it
             base.mission.stop_on_nonpositive_utility = false;  // every run flies its N views

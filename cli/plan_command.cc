@@ -254,7 +254,7 @@ Command addPlanCommand(CLI::App& app) {
       setup.config.validate();
     }
     const mission::Config& config = setup.config;
-    if (scene) warnIfBeyondBox(*scene, config);
+    if (scene) warnAboutTheBox(*scene, config);
     mission::MissionPlan plan;
     std::string what;
     std::optional<VoxelGrid> unknown_map;       // the survey's: the box, all unknown

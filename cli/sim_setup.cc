@@ -167,7 +167,7 @@ std::vector<Eigen::Vector3d> circleStarts(const Box& box, double hull_offset_m, 
   return out;
 }
 
-void warnIfBeyondBox(const io::Scene& scene, const mission::Config& config) {
+void warnAboutTheBox(const io::Scene& scene, const mission::Config& config) {
   for (const std::string& note :
        {mission::structureBeyondBoxNote(scene.mesh_bounds, config.mission.box, config.map.voxel_size_m),
         mission::boxAboveStructureNote(std::min(scene.mesh_bounds.max_m.z(), config.mission.box.max_m.z()), config)})

@@ -61,7 +61,7 @@ mission::Config effectiveConfig(const SimArgs& args, const io::Scene& scene, mis
 
 // Prints mission::structureBeyondBoxNote's warning to stderr when the scene reaches beyond the
 // mission's box, and mission::boxAboveStructureNote's when the box's top is too far above it.
-void warnIfBeyondBox(const io::Scene& scene, const mission::Config& config);
+void warnAboutTheBox(const io::Scene& scene, const mission::Config& config);
 
 // --box's six numbers xmin,ymin,zmin,xmax,ymax,zmax as a box; ConfigError naming --box when they
 // are not six finite numbers or not a valid box.

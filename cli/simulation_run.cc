@@ -116,7 +116,7 @@ SimulationOutcome runSimulation(const SimArgs& args, bool progress) {
   const std::string note = placementNote(scene);
   if (progress && !note.empty()) std::fprintf(stderr, "%s\n", note.c_str());
   const mission::Config config = effectiveConfig(args, scene);
-  warnIfBeyondBox(scene, config);
+  warnAboutTheBox(scene, config);
   return runSimulation(config, scene, args.out, args.threads, progress);
 }
 

@@ -223,15 +223,19 @@ TEST(SimulateCommand, AStartInsideAClosedStructureIsRefused) {
 }
 
 // A box that cuts through the house: simulate warns, naming the faces crossed, and still runs.
+// One quick view of gz_house_1 (`box` empty: the default box) into TempDir()/name.
+Outcome oneQuickView(const std::string& box, const std::string& name) {
+  return runVantage("simulate --scene gz_house_1" + (box.empty() ? std::string() : " --box " + box) +
+                    " --views 1 --size 32 --frame-rate 2 --candidates 20 --rays 16 -q --out " + testing::TempDir() +
+                    "/" + name);
+}
+
 TEST(SimulateCommand, WarnsWhenTheSceneReachesBeyondTheBox) {
-  const std::string dir = testing::TempDir() + "/sim_beyond";
-  const Outcome r = runVantage("simulate --scene gz_house_1 --box -4,-4,0,4,4,12 --views 1 --size 32 --frame-rate 2 "
-                               "--candidates 20 --rays 16 -q --out " + dir);
+  const Outcome r = oneQuickView("-4,-4,0,4,4,12", "sim_beyond");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("warning: the structure reaches beyond the box: west (x min) by "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("grow the box"), std::string::npos) << r.out;
-  const Outcome inside = runVantage("simulate --scene gz_house_1 --views 1 --size 32 --frame-rate 2 "
-                                    "--candidates 20 --rays 16 -q --out " + dir + "_default");
+  const Outcome inside = oneQuickView("", "sim_beyond_default");
   EXPECT_EQ(inside.code, 0) << inside.out;
   EXPECT_EQ(inside.out.find("reaches beyond the box"), std::string::npos) << inside.out;
   EXPECT_EQ(inside.out.find("above the structure's"), std::string::npos) << inside.out;  // extents + 2 m
@@ -240,9 +244,7 @@ TEST(SimulateCommand, WarnsWhenTheSceneReachesBeyondTheBox) {
 // A box far taller than the house (the paper's 25 m over a 7.7 m roof): the operator is told that
 // the hull's top sees nothing within the camera's range, and which top avoids it.
 TEST(SimulateCommand, WarnsWhenTheBoxTopIsOutOfTheCamerasReach) {
-  const std::string dir = testing::TempDir() + "/sim_tall";
-  const Outcome r = runVantage("simulate --scene gz_house_1 --box -14.5,-16,0,14.5,16,25 --views 1 --size 32 "
-                               "--frame-rate 2 --candidates 20 --rays 16 -q --out " + dir);
+  const Outcome r = oneQuickView("-14.5,-16,0,14.5,16,25", "sim_tall");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("warning: the box's top (z = 25.00 m) is "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("a box top of at most "), std::string::npos) << r.out;

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "export_test_plan.h"
+#include "input_error_test.h"
 #include "io/export_all.h"
 #include "io/export_photogrammetry.h"
 #include "io/timeline.h"
@@ -114,13 +115,8 @@ TEST(PlanIo, TheClimbAndDescentRatesSurviveTheRoundTripAndMayBeAbsent) {
   EXPECT_EQ(old.climb_speed_mps, 0.0);
   EXPECT_EQ(old.descent_speed_mps, 0.0);
   plan.descent_speed_mps = -1.0;
-  try {
-    parsePlanJson(planJsonText(plan), "p/plan.json");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "p/plan.json: descent_speed_mps must be in [0, 100] m/s, 0 for legs at the cruise speed (got -1)");
-  }
+  EXPECT_EQ(test_support::inputErrorOf([&] { parsePlanJson(planJsonText(plan), "p/plan.json"); }),
+            "p/plan.json: descent_speed_mps must be in [0, 100] m/s, 0 for legs at the cruise speed (got -1)");
 }
 
 TEST(PlanIo, AReturnThatWasNotPlannedSurvivesTheRoundTrip) {
