@@ -1,3 +1,4 @@
+#include <algorithm>
 // Core benchmarks (issue 3): frame integration, frame gain (dense engine and OctoMap reference in
 // the same run, with their ratio), covariance intersection. Standard state: core/synthetic.h.
 #include <benchmark/benchmark.h>
@@ -51,6 +52,34 @@ void BM_Integrate(benchmark::State& state) {
   state.counters["ceres_refined"] = refined / n;
 }
 BENCHMARK(BM_Integrate)->Arg(256)->Arg(1020)->Unit(benchmark::kMillisecond);
+
+// The no-return evidence at its worst (docs/model.md 27): frames with no return at all, from the
+// benchmark poses into the unknown part of a fresh map (every sampled pixel walks its full range).
+void BM_IntegrateNoReturn(benchmark::State& state) {
+  const int size = static_cast<int>(state.range(0));
+  const MapOptions map;
+  const CameraOptions camera;
+  std::vector<DepthFrame> frames;
+  const SyntheticScene scene = benchmarkScene();
+  for (const Pose& p : benchmarkGainPoses()) {
+    DepthFrame f = renderDepthFrame(scene, p, camera, size);
+    std::fill(f.depth_m.begin(), f.depth_m.end(), 0.0f);
+    frames.push_back(std::move(f));
+  }
+  VoxelGrid grid(benchmarkBox(), map);
+  MapUpdater updater(map, camera);
+  std::size_t k = 0;
+  std::int64_t rays = 0, voxels = 0;
+  for (auto _ : state) {
+    updater.integrate(grid, frames[k++ % frames.size()]);
+    rays += updater.lastStats().no_return_rays;
+    voxels += updater.lastStats().no_return_voxels;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["no_return_rays"] = rays / n;
+  state.counters["voxels_counted"] = voxels / n;
+}
+BENCHMARK(BM_IntegrateNoReturn)->Arg(256)->Arg(1020)->Unit(benchmark::kMillisecond);
 
 // Arg 0: the dense engine; 1: the OctoMap reference; 2: the dense engine from views 20 m from the
 // axis, outside the box (as candidates 5 m off a structure often are: rays are clipped first).

@@ -44,8 +44,12 @@ Command addCompareCommand(CLI::App& app) {
             const io::Scene scene = io::loadScene(args->sim.scene, meshPlacement(args->sim.mesh));
             if (const std::string note = placementNote(scene); !note.empty())
               std::fprintf(stderr, "%s\n", note.c_str());
-            mission::Config paper;  // MODEL 1's cruise speed unless the mission file sets one
+            // MODEL 1's cruise speed and MODEL 5's gain of unknown space (no no-return evidence:
+            // the protocol's global uncertainty rewards resolving empty air; docs/model.md 27)
+            // unless the mission file sets them.
+            mission::Config paper;
             paper.mission.useModelSpeeds();
+            paper.gain.no_return_frames = 0;
             mission::Config base = effectiveConfig(args->sim, scene, paper);
             warnAboutTheBox(scene, base);
             base.mission.time_cost = false;         // MODEL 10: time-dependent cost off

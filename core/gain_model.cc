@@ -13,18 +13,21 @@ void GainScratch::beginFrame(std::int64_t n) {
   visited.assign(static_cast<std::size_t>((n + 63) / 64), 0);  // no allocation once sized
 }
 
-const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g) {
+const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g, int no_return_frames) {
   const std::int64_t n = g.size();
-  if (octant_distance && octant_distance_grid == g.instanceId() &&
-      octant_distance_revision == g.stateRevision() && static_cast<std::int64_t>(octant_distance->size()) == 8 * n)
+  if (octant_distance && octant_distance_grid == g.instanceId() && octant_distance_revision == g.stateRevision() &&
+      octant_distance_no_return == no_return_frames && static_cast<std::int64_t>(octant_distance->size()) == 8 * n)
     return octant_distance->data();
   // Shared fields are never written: another scratch may be reading them.
   if (!octant_distance || octant_distance.use_count() > 1) octant_distance = std::make_shared<OctantFields>();
   octant_distance->resize(static_cast<std::size_t>(8 * n));
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::uint8_t* st = g.stateArray().data();
+  const std::uint8_t* nr = g.noReturnArray().data();
   constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::Free);
-  std::vector<std::uint8_t> others(static_cast<std::size_t>(nx));
+  constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::Unknown);
+  // Passable voxels: free, or unknown and expected empty (GainOptions::no_return_frames).
+  std::vector<std::uint8_t> others(static_cast<std::size_t>(nx)), passable(static_cast<std::size_t>(nx));
   for (int o = 0; o < 8; ++o) {
     const int sx = (o & 1) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 4) ? -1 : 1;
     std::uint8_t* e = octant_distance->data() + o * n;
@@ -39,6 +42,11 @@ const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g) {
         const int y = sy > 0 ? ny - 1 - yc : yc;
         const bool hy = y + sy >= 0 && y + sy < ny;
         const std::uint8_t* s_row = st + g.index(0, y, z);
+        const std::uint8_t* nr_row = nr + g.index(0, y, z);
+        std::uint8_t* pass = passable.data();
+        for (int x = 0; x < nx; ++x)
+          pass[x] = (s_row[x] == kFree) |
+                    ((no_return_frames > 0) & (s_row[x] == kUnknown) & (nr_row[x] >= no_return_frames));
         std::uint8_t* row = e + g.index(0, y, z);
         std::uint8_t* m = others.data();
         std::fill(m, m + nx, std::uint8_t{254});
@@ -55,17 +63,18 @@ const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g) {
         if (sx > 0) {
           std::uint8_t next = 254;  // E of x + 1 (none beyond the grid)
           for (int x = nx - 1; x >= 0; --x)
-            next = row[x] = s_row[x] != kFree ? std::uint8_t{0} : static_cast<std::uint8_t>(std::min(m[x], next) + 1);
+            next = row[x] = !pass[x] ? std::uint8_t{0} : static_cast<std::uint8_t>(std::min(m[x], next) + 1);
         } else {
           std::uint8_t next = 254;
           for (int x = 0; x < nx; ++x)
-            next = row[x] = s_row[x] != kFree ? std::uint8_t{0} : static_cast<std::uint8_t>(std::min(m[x], next) + 1);
+            next = row[x] = !pass[x] ? std::uint8_t{0} : static_cast<std::uint8_t>(std::min(m[x], next) + 1);
         }
       }
     }
   }
   octant_distance_grid = g.instanceId();
   octant_distance_revision = g.stateRevision();
+  octant_distance_no_return = no_return_frames;
   return octant_distance->data();
 }
 
@@ -117,6 +126,7 @@ struct DenseSample {
     const std::int32_t s = slotOf();
     return s < 0 ? 0 : g->numViews(s);
   }
+  int noReturnFrames() const { return g->noReturnFrames(i); }
 };
 
 // The part [t0, t1] of the ray o + t dir, t in [0, range], inside the box [lo, hi]; false when it
@@ -188,7 +198,7 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   std::int64_t steps = 0;
   // The paper's gain skips free space (the same voxels reach the policy, in fewer steps).
   constexpr bool kSkipFree = std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value;
-  const std::uint8_t* octant_fields = kSkipFree ? scratch.octantDistance(g) : nullptr;
+  const std::uint8_t* octant_fields = kSkipFree ? scratch.octantDistance(g, policy.p.no_return_frames) : nullptr;
   const int origin_key[3] = {f.keyOf(o.x()), f.keyOf(o.y()), f.keyOf(o.z())};  // shared by unclipped rays
   detail::SkippingWalk walk;
   {
@@ -284,6 +294,10 @@ class DenseGainModel final : public GainModel {
   }
   double screenGain(const VoxelGrid& grid, const std::vector<Pose>& views, GainScratch& scratch) const override {
     return pathGain(grid, views, screen_rays_, scratch);
+  }
+  void prepare(const VoxelGrid& grid, GainScratch& scratch) const override {
+    if constexpr (std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value)
+      scratch.octantDistance(grid, policy_.p.no_return_frames);
   }
 
  private:

@@ -27,20 +27,25 @@ struct GainScratch {
   // Starts a frame over n voxels: clears the visited bits.
   void beginFrame(std::int64_t n);
   // The free-space fields of `grid`, one per octant of ray directions (8 x n bytes; octant o =
-  // (sx < 0) + 2 (sy < 0) + 4 (sz < 0)): for each voxel v, 0 if it is not free, otherwise the
+  // (sx < 0) + 2 (sy < 0) + 4 (sz < 0)): for each voxel v, 0 if it is not passable, otherwise the
   // largest E <= 255 such that the cube of E^3 voxels v + (i sx, j sy, k sz), 0 <= i, j, k < E, is
-  // free (voxels outside the grid count as free). Recomputed when the grid object or its states
-  // changed. The paper's gain uses them to skip free space (same value, fewer steps).
-  const std::uint8_t* octantDistance(const VoxelGrid& grid);
+  // passable (voxels outside the grid count as passable). Passable: free, or, when
+  // no_return_frames > 0, unknown with at least that many no-return frames (expected empty,
+  // docs/model.md 27). Recomputed when the grid object, its states or counts, or the threshold
+  // changed. The paper's gain uses them to skip the space it passes through without a gain (same
+  // value, fewer steps).
+  const std::uint8_t* octantDistance(const VoxelGrid& grid, int no_return_frames = 0);
   // Shares the fields `other` holds (read only: a recomputation makes fields of its own).
   void shareOctantFields(const GainScratch& other) {
     octant_distance = other.octant_distance;
     octant_distance_grid = other.octant_distance_grid;
     octant_distance_revision = other.octant_distance_revision;
+    octant_distance_no_return = other.octant_distance_no_return;
   }
   using OctantFields = std::vector<std::uint8_t, LargeBufferAllocator<std::uint8_t>>;
   std::shared_ptr<OctantFields> octant_distance;
   std::uint64_t octant_distance_grid = 0, octant_distance_revision = 0;
+  int octant_distance_no_return = 0;
 };
 
 class GainModel {
@@ -55,6 +60,10 @@ class GainModel {
   virtual double screenGain(const VoxelGrid& grid, const std::vector<Pose>& views, GainScratch& scratch) const = 0;
   // Gain of one frame.
   virtual double frameGain(const VoxelGrid& grid, const Pose& view, GainScratch& scratch) const = 0;
+  // Computes in `scratch` what the model derives from the whole grid (the paper's gain: its
+  // free-space fields), so that it can be shared with other threads' scratch before scoring
+  // (GainScratch::shareOctantFields). Optional: the gains compute it on first use.
+  virtual void prepare(const VoxelGrid& grid, GainScratch& scratch) const = 0;
   // true for the baselines: utility = gain normalised over the candidates, no cost (MODEL 9).
   virtual bool isBaseline() const = 0;
 };

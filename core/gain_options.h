@@ -48,6 +48,11 @@ struct GainOptions {
   int screen_recheck = 12;
   int screen_recheck_gain = 3;
   double proximity_max_distance_m = 2.0;       // proximity count: unknown voxels this close count
+  // No-return evidence (docs/model.md 27): the paper's gain expects nothing of an unknown voxel
+  // that the no-return rays of at least this many frames crossed within range (nothing was there
+  // to return them); the ray goes on through it as through free space. 0: every unknown voxel is
+  // expected alike (MODEL 5). The baselines keep their published gains.
+  int no_return_frames = 2;
 
   void validate() const {
     bool known = false;
@@ -79,6 +84,7 @@ struct GainOptions {
     requireRange("gain.screen_recheck", screen_recheck, 1, 100000);
     requireRange("gain.screen_recheck_gain", screen_recheck_gain, 0, 100000);
     requirePositive("gain.proximity_max_distance_m", proximity_max_distance_m);
+    requireRange("gain.no_return_frames", no_return_frames, 0, 255);
     requireAtMost("gain.proximity_max_distance_m", proximity_max_distance_m, 1000.0, "m (1 km)");
   }
 
@@ -113,6 +119,9 @@ struct GainOptions {
       "s in U = s I - cost with balance gain_scale; 0.3 matched the paper's turn balance on the bundled scenes (docs/model.md)");
     v("proximity_max_distance_m", proximity_max_distance_m,
       "proximity count: unknown voxels within this distance behind a surface");
+    v("no_return_frames", no_return_frames,
+      "expected_uncertainty: an unknown voxel crossed within range by the no-return rays of this many frames is "
+      "expected empty (no gain; docs/model.md 27); 0: every unknown voxel alike (MODEL 5)");
   }
 };
 

@@ -26,6 +26,7 @@ namespace vantage::detail {
 //   const double* information() const; const Eigen::Vector3f* views() const; int numViews() const;
 //   (surface data of an occupied voxel: VoxelGrid::surfaceInformationArray's values, stored
 //   views; null / 0 if none)
+//   int noReturnFrames() const;  // VoxelGrid::noReturnFrames of the voxel
 // Everything is evaluated lazily, so that free space costs only the state read.
 
 struct PolicyParams {
@@ -34,6 +35,7 @@ struct PolicyParams {
   double unknown_occupancy = 0.5;
   double proximity_max_distance_m = 2.0;
   int num_rays = 1;
+  int no_return_frames = 0;  // GainOptions::no_return_frames (0: off)
   // The occupied-voxel gain through the rank-one CI of core/rank_one_ci.h (the dense engine);
   // false: the general 3x3 closed form on formed matrices (the OctoMap reference). Same value.
   bool rank_one_ci = true;
@@ -51,6 +53,7 @@ inline PolicyParams policyParams(const GainOptions& gain, const DepthModel& dept
   p.unknown_occupancy = gain.unknown_occupancy;
   p.proximity_max_distance_m = gain.proximity_max_distance_m;
   p.num_rays = gain.rays_per_axis * gain.rays_per_axis;
+  p.no_return_frames = gain.no_return_frames;
   return p;
 }
 
@@ -183,6 +186,8 @@ struct ExpectedUncertaintyPolicy {
       case VoxelState::Unknown:
         break;
     }
+    // docs/model.md 27: no-return rays of enough frames crossed it: expected empty, like free.
+    if (p.no_return_frames > 0 && s.noReturnFrames() >= p.no_return_frames) return true;
     if (s.firstVisit()) {
       const double r2 = (s.center() - f.view_m).squaredNorm();
       const double lat = r2 * p.depth.lat_per_r2;

@@ -130,7 +130,8 @@ inline bool walkOctoRay(const DdaFrame& f, const Eigen::Vector3f& origin, const 
 // world key `offset`, with free-space skipping. `free_distance` is the ray's octant field
 // (GainScratch::octantDistance): free_distance[i] is 0 for a non-free voxel and otherwise the
 // edge D (voxels) of the largest free cube that has voxel i at its corner and extends in the
-// ray's direction of travel on every axis. Free voxels are passed over without a call, and from a
+// ray's direction of travel on every axis ("free" as the field defines it: with a no-return
+// threshold, expected-empty unknown voxels count as free). Free voxels are passed over without a call, and from a
 // voxel with D >= 2 the walk jumps over that cube in one step: a ray that moves away from a wall
 // or the ground is not held back by it. The walk starts where the ray enters the grid and
 // stops where it leaves it. The voxel sequence is computeRayKeys' with the free voxels of the

@@ -91,6 +91,48 @@ void MapUpdater::integrate(VoxelGrid& grid, const DepthFrame& frame) {
     }
   }
   integratePoints(grid, t, frame.max_range_m);
+  countNoReturns(grid, frame);
+}
+
+void MapUpdater::countNoReturns(VoxelGrid& grid, const DepthFrame& frame) {
+  // After integratePoints, every voxel this frame updated is known, so none of the unknown voxels
+  // met here carries this frame's free stamp yet: the stamp marks the ones already counted.
+  const std::uint32_t stamp = frame_stamp_;
+  const double range_m = std::min(frame.max_range_m, 0.25 * safeRadiusM(grid.voxelSize()));
+  const double s = grid.voxelSize();
+  const int step_x = std::max(1, static_cast<int>(std::floor(frame.fx_px * s / range_m)));
+  const int step_y = std::max(1, static_cast<int>(std::floor(frame.fy_px * s / range_m)));
+  const Eigen::Matrix3d R = frame.T_world_camera.linear();
+  const detail::DdaFrame f(grid);
+  const Eigen::Vector3f o = f.toFrame(frame.T_world_camera.translation());
+  const Eigen::Vector3i dims = grid.dims();
+  const std::uint8_t* state = grid.stateArray().data();
+  for (int row = step_y / 2; row < frame.height; row += step_y) {
+    const double y = (row + 0.5 - frame.cy_px) / frame.fy_px;
+    for (int col = step_x / 2; col < frame.width; col += step_x) {
+      const float z = frame.depth_m[static_cast<std::size_t>(row) * frame.width + col];
+      if (z > 0.0f && std::isfinite(z)) continue;  // a return
+      ++stats_.no_return_rays;
+      const double x = (col + 0.5 - frame.cx_px) / frame.fx_px;
+      const Eigen::Vector3f dir = (R * Eigen::Vector3d(x, y, 1.0).normalized()).cast<float>();
+      bool entered = false;
+      detail::walkOctoRay(f, o, o + dir * static_cast<float>(range_m), [&](int kx, int ky, int kz) {
+        const int ix = kx - f.key_offset.x(), iy = ky - f.key_offset.y(), iz = kz - f.key_offset.z();
+        if (ix < 0 || iy < 0 || iz < 0 || ix >= dims.x() || iy >= dims.y() || iz >= dims.z())
+          return !entered;  // before the box, go on; after it, stop
+        entered = true;
+        const std::int64_t i = grid.index(ix, iy, iz);
+        const auto st = static_cast<VoxelState>(state[i]);
+        if (st == VoxelState::Occupied) return false;  // the map holds a surface here: stop
+        if (st == VoxelState::Unknown && free_stamp_[i] != stamp) {
+          free_stamp_[i] = stamp;
+          grid.addNoReturnFrame(i);
+          ++stats_.no_return_voxels;
+        }
+        return true;
+      });
+    }
+  }
 }
 
 void MapUpdater::integrate(VoxelGrid& grid, const PointCloudFrame& cloud) {

@@ -12,6 +12,12 @@
 // estimate (Eq. 6-12, MODEL 4) per stored view (a single-view covariance when it has none), the
 // current covariance and the estimates are fused by covariance intersection (closed-form seed,
 // Ceres refinement), and the view centre is stored when at least s from the stored ones (K max).
+// Last, for a depth frame, the no-return evidence (docs/model.md, decision 27): the frame's
+// no-return pixels, sampled every floor(f s / max range) pixels on each axis (adjacent rays are
+// then at most a voxel apart at the frame's range), are walked from the camera up to that range
+// or the first occupied voxel, and each unknown voxel met counts the frame once
+// (VoxelGrid::noReturnFrames). Occupancy is not changed by it. A point cloud carries no
+// no-returns (they are dropped as non-finite points), so it adds none.
 
 #include <cstdint>
 #include <vector>
@@ -32,6 +38,8 @@ struct IntegrationStats {
   std::int64_t ci_refined = 0;         // fusions improved by the Ceres refinement
   std::int64_t views_stored = 0;
   std::int64_t protected_misses = 0;   // misses not applied by the surface rule (per ray)
+  std::int64_t no_return_rays = 0;     // sampled no-return pixels walked (depth frames)
+  std::int64_t no_return_voxels = 0;   // unknown voxels that counted this frame's no-return
 };
 
 class MapUpdater {
@@ -50,6 +58,7 @@ class MapUpdater {
  private:
   void integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_m, double max_range_m);
   void updateSurface(VoxelGrid& grid, std::int64_t i, const Eigen::Vector3d& c_k);
+  void countNoReturns(VoxelGrid& grid, const DepthFrame& frame);
 
   MapOptions map_;
   CameraOptions camera_;

@@ -31,6 +31,15 @@ ReferenceSideData makeReferenceSideData(const VoxelGrid& grid) {
     std::copy(info, info + kInformationEigenSize, surf.information.begin());
     for (int k = 0; k < grid.numViews(s); ++k) surf.views.push_back(grid.view(s, k));
   }
+  for (std::int64_t i = 0; i < grid.size(); ++i) {
+    if (grid.noReturnFrames(i) == 0) continue;
+    const Eigen::Vector3d c = grid.center(i);
+    octomap::OcTreeKey key;
+    if (keyer.coordToKeyChecked(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
+                                                 static_cast<float>(c.z())),
+                                key))
+      side.no_return_frames[key] = grid.noReturnFrames(i);
+  }
   return side;
 }
 
@@ -75,6 +84,10 @@ struct TreeSample {
   const double* information() const { return surf() ? surf()->information.data() : nullptr; }
   const Eigen::Vector3f* views() const { return surf() ? surf()->views.data() : nullptr; }
   int numViews() const { return surf() ? static_cast<int>(surf()->views.size()) : 0; }
+  int noReturnFrames() const {
+    const auto it = side->no_return_frames.find(okey);
+    return it == side->no_return_frames.end() ? 0 : it->second;
+  }
 };
 
 template <class Policy>

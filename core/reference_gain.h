@@ -26,13 +26,15 @@ struct ReferenceSideData {
     std::vector<Eigen::Vector3f> views;
   };
   std::unordered_map<octomap::OcTreeKey, Surface, octomap::OcTreeKey::KeyHash> surfaces;
+  // VoxelGrid::noReturnFrames of the voxels where it is not 0.
+  std::unordered_map<octomap::OcTreeKey, int, octomap::OcTreeKey::KeyHash> no_return_frames;
   Eigen::Vector3i key_min = Eigen::Vector3i::Zero();  // world keys floor(c / s) of the box, inclusive
   Eigen::Vector3i key_max = Eigen::Vector3i::Zero();
   double sigma_max_sq_m2 = 1e7;
   float occupied_threshold_log_odds = 0.0f;
 };
 
-// Side data of `grid` (surface voxels by OcTreeKey, box extent). InputError for an unaligned box.
+// Side data of `grid` (surface voxels and no-return counts by OcTreeKey, box extent). InputError for an unaligned box.
 ReferenceSideData makeReferenceSideData(const VoxelGrid& grid);
 
 class ReferenceGain {

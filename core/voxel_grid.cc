@@ -70,6 +70,7 @@ VoxelGrid::VoxelGrid(const Box& box, const MapOptions& options, GridAlignment al
   log_odds_.assign(n, 0.0f);
   state_.assign(n, static_cast<std::uint8_t>(VoxelState::Unknown));
   surface_slot_.assign(n, -1);
+  no_return_.assign(n, 0);
 }
 
 Eigen::Matrix3d VoxelGrid::covariance(std::int32_t s) const {
@@ -173,6 +174,15 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
   surface_point_ = std::move(surface_points);
   surface_information_.assign(kInformationEigenSize * slots, 0.0);
   for (std::size_t s = 0; s < slots; ++s) updateInformation(static_cast<std::int32_t>(s));
+  no_return_.assign(static_cast<std::size_t>(n), 0);
+  ++stamp_.revision;
+}
+
+void VoxelGrid::restoreNoReturnFrames(std::vector<std::uint8_t> counts) {
+  if (static_cast<std::int64_t>(counts.size()) != size())
+    throw InputError("map no-return counts cover " + std::to_string(counts.size()) + " voxels, expected " +
+                     std::to_string(size()));
+  no_return_ = std::move(counts);
   ++stamp_.revision;
 }
 
@@ -181,7 +191,8 @@ bool VoxelGrid::operator==(const VoxelGrid& o) const {
          voxel_size_m_ == o.voxel_size_m_ && max_views_ == o.max_views_ &&
          log_odds_ == o.log_odds_ && state_ == o.state_ && surface_slot_ == o.surface_slot_ &&
          slot_voxel_ == o.slot_voxel_ && covariance_ == o.covariance_ &&
-         num_views_ == o.num_views_ && views_ == o.views_ && surface_point_ == o.surface_point_;
+         num_views_ == o.num_views_ && views_ == o.views_ && surface_point_ == o.surface_point_ &&
+         no_return_ == o.no_return_;
 }
 
 }  // namespace vantage

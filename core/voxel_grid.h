@@ -177,6 +177,18 @@ class VoxelGrid {
   // Appends a view centre if fewer than K are stored; returns false when full.
   bool addView(std::int32_t s, const Eigen::Vector3f& c);
 
+  // No-return evidence (docs/model.md, decision 27): the number of frames whose no-return rays
+  // crossed voxel i within the frame's range while it was unknown, saturating at 255. The
+  // occupancy never reads it; only the gain's expectation of unknown space does.
+  std::uint8_t noReturnFrames(std::int64_t i) const { return no_return_[i]; }
+  void addNoReturnFrame(std::int64_t i) {
+    if (no_return_[i] == 255) return;
+    ++no_return_[i];
+    ++stamp_.revision;
+  }
+  // Restores the counts (serialisation): InputError when the size is not the grid's.
+  void restoreNoReturnFrames(std::vector<std::uint8_t> counts);  // (bumps the revision)
+
   // Raw arrays for hot loops and serialisation.
   const std::vector<float>& logOddsArray() const { return log_odds_; }
   const std::vector<std::uint8_t>& stateArray() const { return state_; }
@@ -190,15 +202,17 @@ class VoxelGrid {
   const std::vector<std::uint8_t>& numViewsArray() const { return num_views_; }
   const std::vector<Eigen::Vector3f>& surfacePointArray() const { return surface_point_; }
   const std::vector<std::int64_t>& slotVoxelArray() const { return slot_voxel_; }
+  const std::vector<std::uint8_t>& noReturnArray() const { return no_return_; }
 
   float occupiedThresholdLogOdds() const { return threshold_log_odds_; }
 
   // Identity of this grid object (new for every copy) and a counter bumped whenever a voxel
-  // changes state: caches derived from the states (GainScratch) key on the pair.
+  // changes state or no-return count: caches derived from them (GainScratch) key on the pair.
   std::uint64_t instanceId() const { return stamp_.id; }
   std::uint64_t stateRevision() const { return stamp_.revision; }
 
-  // Restores the whole state from raw arrays (serialisation); sizes are checked, InputError.
+  // Restores the whole state from raw arrays (serialisation); sizes are checked, InputError. The
+  // no-return counts start at 0 (restoreNoReturnFrames).
   void restore(std::vector<float> log_odds, std::vector<std::uint8_t> state,
                std::vector<std::int64_t> slot_voxel, std::vector<double> covariance,
                std::vector<std::uint8_t> num_views, std::vector<Eigen::Vector3f> views,
@@ -229,6 +243,7 @@ class VoxelGrid {
   std::vector<std::uint8_t> num_views_;
   std::vector<Eigen::Vector3f> views_;
   std::vector<Eigen::Vector3f> surface_point_;
+  std::vector<std::uint8_t> no_return_;
 
   struct Stamp {
     std::uint64_t id = next();

@@ -155,7 +155,7 @@ std::string saveMap(const VoxelGrid& grid, const std::string& path) {
 
   Writer w;
   w.putArray(kMagic, sizeof(kMagic));
-  w.put(grid.alignment() == GridAlignment::BoxCorner ? std::uint32_t{2} : kMapFormatVersion);
+  w.put(kMapFormatVersion);
   const Box& box = grid.box();
   w.putArray(box.min_m.data(), 3);
   w.putArray(box.max_m.data(), 3);
@@ -177,6 +177,15 @@ std::string saveMap(const VoxelGrid& grid, const std::string& path) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed Vector3f");
   w.putArray(reinterpret_cast<const float*>(grid.viewArray().data()), 3 * grid.viewArray().size());
   w.putArray(reinterpret_cast<const float*>(grid.surfacePointArray().data()), 3 * slots);
+  // Version 4: the grid's alignment, then the no-return counts where they are not 0.
+  w.put(static_cast<std::uint8_t>(grid.alignment() == GridAlignment::BoxCorner ? 1 : 0));
+  std::vector<std::uint64_t> counted;
+  const std::vector<std::uint8_t>& no_return = grid.noReturnArray();
+  for (std::size_t i = 0; i < no_return.size(); ++i)
+    if (no_return[i] != 0) counted.push_back(i);
+  w.put(static_cast<std::uint64_t>(counted.size()));
+  w.putArray(counted.data(), counted.size());
+  for (std::uint64_t i : counted) w.put(no_return[i]);
   const std::uint64_t checksum = fnv1a(w.bytes().data(), w.bytes().size());
   w.put(checksum);
 
@@ -275,6 +284,26 @@ VoxelGrid loadMapFile(const std::string& stem) {
   r.getArray(num_views.data(), ns, "the view counts");
   r.getArray(reinterpret_cast<float*>(views.data()), 3 * k * ns, "the stored views");
   r.getArray(reinterpret_cast<float*>(points.data()), 3 * ns, "the surface points");
+  // Versions 1 and 2 have the grid at the box corner, 3 on the lattice; 4 says which, and holds
+  // the no-return counts (checked once the grid's size is known).
+  GridAlignment alignment = version >= 3 ? GridAlignment::OctoMapLattice : GridAlignment::BoxCorner;
+  std::vector<std::uint64_t> counted;
+  std::vector<std::uint8_t> counts;
+  if (version >= 4) {
+    const auto a = r.get<std::uint8_t>("the grid alignment");
+    if (a > 1)
+      throw InputError("map file " + vmap_path + " has grid alignment " + std::to_string(a) +
+                       ": must be 0 (OctoMap lattice) or 1 (box corner)");
+    alignment = a == 1 ? GridAlignment::BoxCorner : GridAlignment::OctoMapLattice;
+    const auto m = r.get<std::uint64_t>("the no-return voxel count");
+    if (m > vmap.size() / 9)
+      throw InputError("map file " + vmap_path + " is truncated: it declares " + std::to_string(m) +
+                       " voxels with no-return counts");
+    counted.resize(static_cast<std::size_t>(m));
+    counts.resize(static_cast<std::size_t>(m));
+    r.getArray(counted.data(), counted.size(), "the no-return voxel indices");
+    r.getArray(counts.data(), counts.size(), "the no-return counts");
+  }
   const std::size_t body = r.pos();
   const auto checksum = r.get<std::uint64_t>("the checksum");
   if (r.pos() != vmap.size())
@@ -293,7 +322,7 @@ VoxelGrid loadMapFile(const std::string& stem) {
                        " (hash mismatch: corrupt, or written by another save)");
   }
 
-  VoxelGrid grid(box, o, version >= 3 ? GridAlignment::OctoMapLattice : GridAlignment::BoxCorner);
+  VoxelGrid grid(box, o, alignment);
   if (grid.nx() != nx || grid.ny() != ny || grid.nz() != nz)
     throw InputError("map file " + vmap_path + " declares " + std::to_string(nx) + " x " + std::to_string(ny) +
                      " x " + std::to_string(nz) + " voxels, its box gives " + std::to_string(grid.nx()) +
@@ -328,6 +357,15 @@ VoxelGrid loadMapFile(const std::string& stem) {
     occupancyFromOcTree(*tree, grid);
     grid.restore(grid.logOddsArray(), grid.stateArray(), std::move(slot_voxel), std::move(cov),
                  std::move(num_views), std::move(views), std::move(points));
+    std::vector<std::uint8_t> no_return(static_cast<std::size_t>(grid.size()), 0);
+    for (std::size_t j = 0; j < counted.size(); ++j) {
+      if (counted[j] >= no_return.size() || (j > 0 && counted[j] <= counted[j - 1]) || counts[j] == 0)
+        throw InputError("no-return entry " + std::to_string(j) + " (voxel " + std::to_string(counted[j]) +
+                         ", count " + std::to_string(counts[j]) +
+                         ") breaks the rule: voxel indices increasing and inside the grid, counts > 0");
+      no_return[counted[j]] = counts[j];
+    }
+    grid.restoreNoReturnFrames(std::move(no_return));
   } catch (const InputError& e) {
     throw InputError("map file " + vmap_path + ": " + e.what());
   }

@@ -1,9 +1,10 @@
 #pragma once
 // Saving and loading the whole map state (docs/map_format.md).
 //
-// A map is one file, `<stem>.vmap` (format version 2): a versioned binary file with the box, the
+// A map is one file, `<stem>.vmap` (format version 4): a versioned binary file with the box, the
 // map options, the OctoMap OcTree of the occupancy (the bytes of a standard `.ot`: OctoMap is the
-// map of record), the surface covariances, stored views and surface points, and a checksum.
+// map of record), the surface covariances, stored views and surface points, the no-return
+// counts, and a checksum.
 // Every save also writes `<stem>.ot`, the same OcTree as a file of its own for octovis and other
 // OctoMap tools; loading never reads it. `path` may be the stem or either file name. The state
 // survives save + load bit for bit (VoxelGrid::operator==).
@@ -61,10 +62,11 @@ class MapLock {
   int fd_ = -1;
 };
 
-// Version 3: the layout of version 2, over a grid on the OctoMap lattice (core/voxel_grid.h
-// GridAlignment). Versions 1 and 2 load with the grid at the box corner, and are saved again as
-// version 2, so that a map keeps its voxels where they were.
-constexpr std::uint32_t kMapFormatVersion = 3;
+// Version 4: the layout of version 3, then the grid's alignment (core/voxel_grid.h GridAlignment)
+// and the no-return counts (VoxelGrid::noReturnFrames). Version 3 had the grid on the OctoMap
+// lattice, versions 1 and 2 at the box corner; they load so (with no no-return counts) and are
+// saved as version 4 with that alignment, so that a map keeps its voxels where they were.
+constexpr std::uint32_t kMapFormatVersion = 4;
 
 namespace testing {
 // Called after each step k of saveMap (1 new .vmap written to its temporary, 2 the current one

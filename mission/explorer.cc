@@ -619,7 +619,7 @@ struct Explorer::Impl {
     // once, while the hull is being wrapped, and copied to the other threads.
     std::vector<Worker> workers(static_cast<std::size_t>(std::max(1, threads)));
     if (!gain_model->isBaseline()) {
-      workers[0].scratch.octantDistance(grid);
+      gain_model->prepare(grid, workers[0].scratch);
       for (std::size_t k = 1; k < workers.size(); ++k) workers[k].scratch.shareOctantFields(workers[0].scratch);
     }
     d.timing.setup_s = wallSince(t0);

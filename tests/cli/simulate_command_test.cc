@@ -146,12 +146,14 @@ TEST(SimulateCommand, ShortTimeLimitReturnsHomeBeforeTheLimit) {
 // The time-shaped return (MODEL 6): T(t) latches at t_critical = t_max - t_return - t_reserve -
 // t_lead while candidates remain, the start is then chosen as a candidate, and the vehicle lands
 // before the limit. Without the time cost the same run never latches: the guarantee ends it.
+// (300 s leaves three views after t_critical for the slopes below; at 240 s, since the no-return
+// rule of docs/model.md 27, the run explored in fewer views and only two came after it.)
 TEST(SimulateCommand, TheTimeCostEngagesAndTheStartIsChosen) {
-  const double limit_s = 240, reserve_s = 30, lead_s = 0.2 * 240;
+  const double limit_s = 300, reserve_s = 30, lead_s = 0.2 * limit_s;
   const std::string on = testing::TempDir() + "/sim_tc_on", off = testing::TempDir() + "/sim_tc_off";
-  Outcome r = runVantage("simulate " + kSmall + " --views 40 --time-limit 240 --out " + on);
+  Outcome r = runVantage("simulate " + kSmall + " --views 40 --time-limit 300 --out " + on);
   ASSERT_EQ(r.code, 0) << r.out;
-  r = runVantage("simulate " + kSmall + " --views 40 --time-limit 240 --no-time-cost --out " + off);
+  r = runVantage("simulate " + kSmall + " --views 40 --time-limit 300 --no-time-cost --out " + off);
   ASSERT_EQ(r.code, 0) << r.out;
   auto summary = [](const std::string& dir) {
     std::ifstream in(dir + "/summary.json");
@@ -248,6 +250,40 @@ TEST(SimulateCommand, WarnsWhenTheBoxTopIsOutOfTheCamerasReach) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("warning: the box's top (z = 25.00 m) is "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("a box top of at most "), std::string::npos) << r.out;
+}
+
+// docs/model.md 27, end to end, in that tall box: with MODEL 5's gain (gain.no_return_frames: 0)
+// the second view goes back up into the empty air and adds nothing to the map; with the default
+// rule the sky the first view saw through is expected empty, the second view adds to the map and
+// after six views more of the visible surface is observed.
+TEST(SimulateCommand, ATallBoxIsExploredDownToTheStructure) {
+  const std::string on = testing::TempDir() + "/sim_nr_on", off = testing::TempDir() + "/sim_nr_off";
+  const std::string model5 = testing::TempDir() + "/model5.yaml";
+  {
+    std::ifstream in(std::string(VANTAGE_TEST_DATA_DIR) + "/small_sim.yaml");
+    std::stringstream yaml;
+    yaml << in.rdbuf();
+    std::string text = yaml.str();
+    const std::string key = "  balance: per_decision\n";
+    ASSERT_NE(text.find(key), std::string::npos);
+    text.insert(text.find(key) + key.size(), "  no_return_frames: 0\n");
+    std::ofstream(model5) << text;
+  }
+  const std::string tall = " --views 6 --box -14.5,-16,0,14.5,16,25";
+  ASSERT_EQ(runVantage("simulate " + kSmall + tall + " --out " + on).code, 0);
+  const std::string small_model5 = kSmall.substr(0, kSmall.rfind("--config ")) + "--config " + model5;
+  const Outcome r = runVantage("simulate " + small_model5 + tall + " --out " + off);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto a = csv(on + "/metrics.csv"), b = csv(off + "/metrics.csv");
+  ASSERT_EQ(a.size(), 7u);
+  ASSERT_EQ(b.size(), 7u);
+  const auto& header = a[0];
+  const std::size_t explored = std::find(header.begin(), header.end(), "explored_voxels") - header.begin(),
+                    observed = std::find(header.begin(), header.end(), "surface_observed_frac") - header.begin();
+  ASSERT_LT(observed, header.size());
+  EXPECT_EQ(num(b[2][explored]), num(b[1][explored])) << "MODEL 5: the second view adds nothing";
+  EXPECT_GT(num(a[2][explored]), num(a[1][explored]));
+  EXPECT_GT(num(a[6][observed]), num(b[6][observed]) + 0.1);
 }
 
 TEST(SimulateCommand, BadSceneAndBadFlags) {

@@ -78,6 +78,35 @@ TEST(GainModel, TheScreenWalksEveryStrideThRowAndColumn) {
   EXPECT_GT(model->expectedGain(h.grid, {h.pose}, scratch), expected);  // the 8 other rays add voxels
 }
 
+// docs/model.md 27: an unknown voxel crossed by the no-return rays of gain.no_return_frames
+// frames is expected empty: no gain, and the ray goes on with its P_vis (as through free space).
+TEST(GainModel, NoReturnEvidenceMakesAnUnknownVoxelExpectedEmpty) {
+  HandMap h;
+  const double g1 = unknownGain(1.25, h.camera, h.map), g2 = unknownGain(1.75, h.camera, h.map),
+               g3 = unknownGain(2.25, h.camera, h.map);
+  const double all = g1 + 0.5 * g2 + 0.25 * g3;
+  ASSERT_EQ(h.gain.no_return_frames, 2);  // the default
+  h.grid.addNoReturnFrame(h.row(0));
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), all, 1e-9 * all);  // one frame is not enough
+  h.grid.addNoReturnFrame(h.row(0));
+  const double without_first = g2 + 0.5 * g3;
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), without_first, 1e-9 * without_first);
+  h.grid.addNoReturnFrame(h.row(2));
+  h.grid.addNoReturnFrame(h.row(2));
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), g2, 1e-9 * g2);
+  // The reference walker (OctoMap) applies the same rule.
+  const auto tree = toOcTree(h.grid);
+  const ReferenceSideData side = makeReferenceSideData(h.grid);
+  EXPECT_NEAR(ReferenceGain(h.gain, h.camera, h.map).frameGain(*tree, side, h.pose), g2, 1e-9 * g2);
+  // Off (MODEL 5): every unknown voxel alike.
+  h.gain.no_return_frames = 0;
+  EXPECT_NEAR(h.gainOf("expected_uncertainty"), all, 1e-9 * all);
+  // The baselines keep their published gains.
+  h.gain.no_return_frames = 2;
+  EXPECT_NEAR(h.gainOf("occlusion_aware"), 1.75 * std::log(2.0), 1e-12);
+  EXPECT_NEAR(h.gainOf("unobserved_voxel"), 1.75 * std::log(2.0), 1e-12);
+}
+
 TEST(GainModel, VisibilityCutStopsTheRay) {
   HandMap h;
   h.gain.min_visibility = 0.3;  // after two unknown voxels P_vis = 0.25 < 0.3
@@ -151,10 +180,15 @@ VoxelGrid randomStateGrid(std::uint32_t seed, const Eigen::Vector3d& size_m, dou
 
 // The octant fields against their definition, by brute force: the largest free cube with the
 // voxel at its corner, growing towards the octant (voxels outside the grid are free).
-TEST(GainScratch, OctantFieldsAreTheLargestFreeCubes) {
-  const VoxelGrid g = randomStateGrid(7, {4.5, 3.5, 3.0}, 0.7);  // 9 x 7 x 6 voxels
+// With a no-return threshold, unknown voxels with at least that many no-return frames count as
+// free (docs/model.md 27).
+void checkOctantFields(const VoxelGrid& g, int no_return_frames) {
   GainScratch scratch;
-  const std::uint8_t* fields = scratch.octantDistance(g);
+  const std::uint8_t* fields = scratch.octantDistance(g, no_return_frames);
+  auto passable = [&](std::int64_t i) {
+    return g.state(i) == VoxelState::Free ||
+           (no_return_frames > 0 && g.state(i) == VoxelState::Unknown && g.noReturnFrames(i) >= no_return_frames);
+  };
   const int n[3] = {g.nx(), g.ny(), g.nz()};
   const int longest = *std::max_element(n, n + 3);
   int nonzero = 0, grown = 0;
@@ -168,7 +202,7 @@ TEST(GainScratch, OctantFieldsAreTheLargestFreeCubes) {
               for (int j = 0; j < e; ++j)
                 for (int i = 0; i < e; ++i) {
                   const Eigen::Vector3i v(x + s[0] * i, y + s[1] * j, z + s[2] * k);
-                  if (g.inside(v) && g.state(g.index(v.x(), v.y(), v.z())) != VoxelState::Free) return false;
+                  if (g.inside(v) && !passable(g.index(v.x(), v.y(), v.z()))) return false;
                 }
             return true;
           };
@@ -183,6 +217,29 @@ TEST(GainScratch, OctantFieldsAreTheLargestFreeCubes) {
   }
   EXPECT_GT(nonzero, 1000);  // the check is not vacuous: free voxels, and cubes larger than one
   EXPECT_GT(grown, 100);
+}
+
+TEST(GainScratch, OctantFieldsAreTheLargestFreeCubes) {
+  VoxelGrid g = randomStateGrid(7, {4.5, 3.5, 3.0}, 0.7);  // 9 x 7 x 6 voxels
+  checkOctantFields(g, 0);
+  // Every other unknown voxel with two no-return frames, every fourth with one.
+  int expected_empty = 0;
+  for (std::int64_t i = 0; i < g.size(); i += 2) {
+    if (g.state(i) != VoxelState::Unknown) continue;
+    g.addNoReturnFrame(i);
+    if (i % 4 != 0) {
+      g.addNoReturnFrame(i);
+      ++expected_empty;
+    }
+  }
+  ASSERT_GT(expected_empty, 10);
+  checkOctantFields(g, 2);
+  checkOctantFields(g, 0);  // off: the counts change nothing
+  // A cached field follows the threshold and the counts.
+  GainScratch scratch;
+  const std::vector<std::uint8_t> off(scratch.octantDistance(g, 0), scratch.octantDistance(g, 0) + 8 * g.size());
+  const std::vector<std::uint8_t> on(scratch.octantDistance(g, 2), scratch.octantDistance(g, 2) + 8 * g.size());
+  EXPECT_NE(off, on);
 }
 
 // Scoring threads share one set of fields; a scratch that computes fields for another map makes
@@ -382,15 +439,25 @@ TEST(GainModel, EveryNameMakesAModel) {
 TEST(GainModel, DenseEqualsOctoMapReferenceForEveryModel) {
   MapOptions map;
   CameraOptions camera;
-  const VoxelGrid grid = makeBenchmarkState(map, camera, 48);
+  const VoxelGrid plain = makeBenchmarkState(map, camera, 48);
+  // With no-return evidence (docs/model.md 27) on a third of the unknown voxels: two frames on
+  // most, one (below the default threshold) on some.
+  VoxelGrid grid = plain;
+  for (std::int64_t i = 0; i < grid.size(); i += 3) {
+    if (grid.state(i) != VoxelState::Unknown) continue;
+    grid.addNoReturnFrame(i);
+    if (i % 4 != 0) grid.addNoReturnFrame(i);
+  }
   const auto tree = toOcTree(grid);
   const ReferenceSideData side = makeReferenceSideData(grid);
+  ASSERT_GT(side.no_return_frames.size(), 1000u);
   std::vector<Pose> poses = benchmarkGainPoses();
   poses.resize(5);
   poses[1].position_m = Eigen::Vector3d(-20.0, 3.0, 9.0);  // outside the box, the box in front
   poses[1].yaw_rad = yawTowardsAxis(poses[1].position_m, {0.0, 0.0});
   poses[4].position_m = Eigen::Vector3d(-16.0, -3.0, 6.0);  // outside, turned away: corners behind
   poses[4].yaw_rad = yawTowardsAxis(poses[4].position_m, {0.0, 0.0}) + degToRad(70.0);
+  int lowered = 0;  // poses whose paper's gain the evidence lowered
   for (const auto& n : gainModelNames()) {
     GainOptions g;
     g.model = n;
@@ -407,9 +474,13 @@ TEST(GainModel, DenseEqualsOctoMapReferenceForEveryModel) {
       EXPECT_NEAR(a, b, tol * std::max(1.0, std::abs(b))) << n << " pose " << k;
       if (n == "expected_uncertainty") {
         EXPECT_GT(a, 0.0);
+        const double without = dense->frameGain(plain, poses[k], scratch);
+        EXPECT_LE(a, without) << "pose " << k;
+        lowered += a < without ? 1 : 0;
       }
     }
   }
+  EXPECT_GE(lowered, 2);  // the rule is at work
 }
 
 TEST(ReferenceGain, RejectsUnalignedBox) {

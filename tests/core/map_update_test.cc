@@ -1,5 +1,6 @@
 #include "core/map_update.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -101,6 +102,76 @@ TEST(MapUpdater, MaxRangeClearsFreeSpaceOnly) {
   EXPECT_EQ(countState(g, VoxelState::Occupied), 0);
   EXPECT_EQ(countState(g, VoxelState::Free), 8);  // z = 3 .. 10; the voxel at 4 m is the ray end
   for (int z = 3; z <= 10; ++z) EXPECT_EQ(g.state(g.index(4, 4, z)), VoxelState::Free) << z;
+}
+
+// docs/model.md 27. A no-return pixel straight down from 5.25 m with a 4 m range crosses the
+// voxels z = 10 .. 3 of its column (as MaxRangeClearsFreeSpaceOnly frees them for a far return):
+// each counts the frame once, and the occupancy does not change.
+TEST(MapUpdater, NoReturnPixelsCountTheUnknownVoxelsTheyCrossAndChangeNoOccupancy) {
+  MapOptions m;
+  VoxelGrid g(smallBox(), m);
+  MapUpdater u(m, CameraOptions{});
+  DepthFrame f = downFrame(1, 1.0, 0.0f);
+  f.max_range_m = 4.0;
+  u.integrate(g, f);
+  EXPECT_EQ(countState(g, VoxelState::Unknown), g.size());
+  for (std::int64_t i = 0; i < g.size(); ++i) EXPECT_EQ(g.logOdds(i), 0.0f);
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3i k = g.key(i);
+    const bool column = k.x() == 4 && k.y() == 4 && k.z() >= 3 && k.z() <= 10;
+    ASSERT_EQ(g.noReturnFrames(i), column ? 1 : 0) << k.transpose();
+  }
+  EXPECT_EQ(u.lastStats().no_return_rays, 1);
+  EXPECT_EQ(u.lastStats().no_return_voxels, 8);
+  u.integrate(g, f);
+  EXPECT_EQ(g.noReturnFrames(g.index(4, 4, 3)), 2);
+  // A voxel already known does not count: a return frees the column, then a no-return adds nothing.
+  u.integrate(g, downFrame(1, 1.0, 5.0f));
+  u.integrate(g, f);
+  EXPECT_EQ(u.lastStats().no_return_voxels, 0);
+  EXPECT_EQ(g.noReturnFrames(g.index(4, 4, 3)), 2);
+}
+
+TEST(MapUpdater, ANoReturnRayStopsAtAnOccupiedVoxel) {
+  // A point cloud seen sideways makes voxel (4, 4, 4) occupied and leaves the column above it
+  // unknown; the no-return ray down the column counts z = 10 .. 5 and stops there.
+  MapOptions m;
+  VoxelGrid g(smallBox(), m);
+  MapUpdater u(m, CameraOptions{});
+  PointCloudFrame cloud;
+  cloud.origin_m = Eigen::Vector3d(1.75, 0.25, 2.25);
+  cloud.points_m = {Eigen::Vector3f(0.25f, 0.25f, 2.25f)};
+  u.integrate(g, cloud);
+  ASSERT_EQ(g.state(g.index(4, 4, 4)), VoxelState::Occupied);
+  DepthFrame f = downFrame(1, 1.0, 0.0f);
+  f.max_range_m = 4.0;
+  u.integrate(g, f);
+  for (int z = 5; z <= 10; ++z) EXPECT_EQ(g.noReturnFrames(g.index(4, 4, z)), 1) << z;
+  EXPECT_EQ(g.noReturnFrames(g.index(4, 4, 4)), 0);
+  EXPECT_EQ(g.noReturnFrames(g.index(4, 4, 3)), 0);
+  EXPECT_EQ(u.lastStats().no_return_voxels, 6);
+}
+
+TEST(MapUpdater, NoReturnPixelsAreSampledAVoxelApartAtRange) {
+  // fx = 80 px, s = 0.5 m, range 4 m: every floor(80 * 0.5 / 4) = 10th pixel from the 5th, so a
+  // 30 x 30 frame walks 3 x 3 of its no-return pixels; a frame whose only no-returns lie between
+  // the samples walks none.
+  MapOptions m;
+  VoxelGrid g(smallBox(), m);
+  MapUpdater u(m, CameraOptions{});
+  DepthFrame f = downFrame(30, 80.0, 0.0f);
+  f.max_range_m = 4.0;
+  u.integrate(g, f);
+  EXPECT_EQ(u.lastStats().no_return_rays, 9);
+  DepthFrame between = downFrame(30, 80.0, 5.0f);
+  between.max_range_m = 4.0;
+  for (int row = 0; row < 30; ++row)
+    for (int col = 0; col < 30; ++col)
+      if (row % 10 != 5 || col % 10 != 5) between.depth_m[row * 30 + col] = 0.0f;
+  VoxelGrid h(smallBox(), m);
+  u.integrate(h, between);
+  EXPECT_EQ(u.lastStats().no_return_rays, 0);
+  EXPECT_EQ(std::count_if(h.noReturnArray().begin(), h.noReturnArray().end(), [](std::uint8_t c) { return c > 0; }), 0);
 }
 
 // Four views of the benchmark scene integrated by MapUpdater and by OctoMap's

@@ -17,7 +17,8 @@ namespace {
 
 using namespace vantage;
 
-// A small map with occupied, free and unknown voxels and surface voxels that hold views.
+// A small map with occupied, free and unknown voxels, surface voxels that hold views, and
+// no-return counts.
 VoxelGrid seedMap() {
   Box box;
   box.min_m = Eigen::Vector3d(-2.0, -2.0, 0.0);
@@ -30,6 +31,8 @@ VoxelGrid seedMap() {
     grid.setSurfacePoint(s, grid.center(i).cast<float>());
     for (int k = 0; k < 1 + s % 3; ++k) grid.addView(s, Eigen::Vector3f(3.0f, 1.0f * k, 1.5f));
   }
+  for (std::int64_t i = 1; i < grid.size(); i += 11)  // no-return counts (format version 4)
+    for (std::int64_t k = 0; k <= i % 3; ++k) grid.addNoReturnFrame(i);
   return grid;
 }
 

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -139,7 +140,7 @@ TEST_F(MapIoTest, RejectsUnknownVersionAndCorruption) {
   bad[8] = 99;  // version field after the 8-byte magic
   bad[9] = bad[10] = bad[11] = 0;
   spit(stem + ".vmap", bad);
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads versions 1 to 3");
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads versions 1 to 4");
   bad = vmap;
   bad[bad.size() / 2] ^= 0x5a;
   spit(stem + ".vmap", bad);
@@ -176,7 +177,7 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   for (std::int64_t i = 3; i < g.size(); i += 7) g.setLogOdds(i, -1.0f);  // free
   const std::string stem = (dir_ / "offlattice").string();
   saveMap(g, stem);
-  EXPECT_EQ(slurp(stem + ".vmap")[8], 3);
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 4);
   std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(stem + ".ot"));
   auto* tree = dynamic_cast<octomap::OcTree*>(t.get());
   ASSERT_NE(tree, nullptr);
@@ -192,7 +193,7 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
   EXPECT_EQ(leaves, known);
   EXPECT_TRUE(loadMap(stem) == g);
-  // map.octomap_lattice: false keeps the grid at the box corner (and saves it as version 2).
+  // map.octomap_lattice: false keeps the grid at the box corner (saved as version 4 with alignment 1).
   MapOptions corner;
   corner.octomap_lattice = false;
   VoxelGrid c(box, corner);
@@ -200,8 +201,9 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   EXPECT_EQ(c.origin(), box.min_m);
   EXPECT_EQ(c.dims(), Eigen::Vector3i(19, 14, 9));  // ceil(9.429 / 0.5), ceil(6.765 / 0.5), ceil(4.26 / 0.5)
   saveMap(c, stem);
-  EXPECT_EQ(slurp(stem + ".vmap")[8], 2);
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 4);
   EXPECT_TRUE(loadMap(stem) == c);
+  EXPECT_EQ(loadMap(stem).alignment(), GridAlignment::BoxCorner);
 }
 
 TEST_F(MapIoTest, ReadsAVersion1Map) {
@@ -215,9 +217,10 @@ TEST_F(MapIoTest, ReadsAVersion1Map) {
   for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
   EXPECT_GT(known, 0);
   EXPECT_EQ(g.alignment(), GridAlignment::BoxCorner);  // where its voxels were
-  saveMap(g, stem);  // rewritten as version 2, the same state
-  EXPECT_EQ(slurp(stem + ".vmap")[8], 2);  // the u32 after the 8-byte magic
+  saveMap(g, stem);  // rewritten as version 4, the same state, still at the box corner
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 4);  // the u32 after the 8-byte magic
   EXPECT_TRUE(loadMap(stem) == g);
+  EXPECT_EQ(loadMap(stem).alignment(), GridAlignment::BoxCorner);
   // A version 1 .vmap checks the .ot beside it.
   fs::copy(v1 + "/map.vmap", dir_ / "old.vmap");
   std::string ot = slurp(v1 + "/map.ot");
@@ -226,6 +229,77 @@ TEST_F(MapIoTest, ReadsAVersion1Map) {
   EXPECT_NE(loadError((dir_ / "old").string()).find("does not match"), std::string::npos);
   spit(dir_ / "old.ot", ot.substr(0, 100));
   EXPECT_NE(loadError((dir_ / "old").string()).find("truncated"), std::string::npos);
+}
+
+TEST_F(MapIoTest, AVersion3MapLoadsWithoutNoReturnCounts) {
+  // A version 3 file is a version 4 file without the alignment byte and the no-return section.
+  // Made here from a map with no counts: strip the 9 bytes (u8 0, u64 0) before the checksum, set
+  // the version to 3, and sign it again (map_io's FNV-1a 64, docs/map_format.md).
+  const std::string stem = (dir_ / "v3").string();
+  const VoxelGrid& full = state();
+  VoxelGrid g(full.box(), full.options());
+  for (std::int64_t i = 0; i < g.size(); i += 7) g.setLogOdds(i, i % 2 ? 1.0f : -1.0f);
+  saveMap(g, stem);
+  std::string vmap = slurp(stem + ".vmap");
+  const std::string tail_bytes = vmap.substr(vmap.size() - 17, 9);
+  ASSERT_EQ(tail_bytes, std::string(9, '\0'));
+  std::string v3 = vmap.substr(0, vmap.size() - 17);
+  v3[8] = 3;
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : v3) h = (h ^ c) * 1099511628211ull;
+  for (int b = 0; b < 8; ++b) v3.push_back(static_cast<char>((h >> (8 * b)) & 0xff));
+  spit(stem + ".vmap", v3);
+  const VoxelGrid loaded = loadMap(stem);
+  EXPECT_TRUE(loaded == g);
+  EXPECT_EQ(loaded.alignment(), GridAlignment::OctoMapLattice);
+}
+
+TEST_F(MapIoTest, RejectsBadNoReturnEntries) {
+  // A map with two counted voxels; then their indices swapped (not increasing), one moved out of
+  // the grid, a count of 0: each named, with the file.
+  const std::string stem = (dir_ / "nr").string();
+  VoxelGrid g(state().box(), state().options());
+  g.addNoReturnFrame(5);
+  g.addNoReturnFrame(9);
+  g.addNoReturnFrame(9);
+  saveMap(g, stem);
+  EXPECT_TRUE(loadMap(stem) == g);
+  EXPECT_EQ(loadMap(stem).noReturnFrames(9), 2);
+  EXPECT_EQ(loadMap(stem).noReturnFrames(6), 0);
+  // Saturating at 255.
+  VoxelGrid many = g;
+  for (int k = 0; k < 300; ++k) many.addNoReturnFrame(7);
+  EXPECT_EQ(many.noReturnFrames(7), 255);
+  saveMap(many, stem + "_many");
+  EXPECT_TRUE(loadMap(stem + "_many") == many);
+  const std::string vmap = slurp(stem + ".vmap");
+  // Layout of the end: u64 m = 2, u64 5, u64 9, u8 1, u8 2, u64 checksum.
+  const std::size_t counts_at = vmap.size() - 8 - 2, indices_at = counts_at - 16;
+  auto resign = [](std::string v) {
+    v.resize(v.size() - 8);
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : v) h = (h ^ c) * 1099511628211ull;
+    for (int b = 0; b < 8; ++b) v.push_back(static_cast<char>((h >> (8 * b)) & 0xff));
+    return v;
+  };
+  ASSERT_EQ(vmap[indices_at], 5);
+  ASSERT_EQ(vmap[indices_at + 8], 9);
+  std::string swapped = vmap;
+  swapped[indices_at] = 9;
+  swapped[indices_at + 8] = 5;
+  spit(stem + ".vmap", resign(swapped));
+  const std::string e1 = loadError(stem);
+  EXPECT_EQ(e1, "map file " + stem + ".vmap: no-return entry 1 (voxel 5, count 2) breaks the rule: voxel indices "
+                "increasing and inside the grid, counts > 0");
+  std::string outside = vmap;
+  outside[indices_at + 8 + 6] = 1;  // voxel 9 + 2^48
+  spit(stem + ".vmap", resign(outside));
+  EXPECT_NE(loadError(stem).find("no-return entry 1 (voxel 281474976710665, count 2) breaks the rule"),
+            std::string::npos);
+  std::string zero = vmap;
+  zero[counts_at] = 0;
+  spit(stem + ".vmap", resign(zero));
+  EXPECT_NE(loadError(stem).find("no-return entry 0 (voxel 5, count 0) breaks the rule"), std::string::npos);
 }
 
 }  // namespace
