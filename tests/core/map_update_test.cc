@@ -37,6 +37,13 @@ DepthFrame downFrame(int size, double fx, float depth, const Eigen::Vector3d& at
   return f;
 }
 
+// downFrame with a range of 4 m.
+DepthFrame downFrame4m(int size, double fx, float depth) {
+  DepthFrame f = downFrame(size, fx, depth);
+  f.max_range_m = 4.0;
+  return f;
+}
+
 VoxelState stateAt(const VoxelGrid& g, const Eigen::Vector3f& p) {
   const Eigen::Vector3i k = g.keyOf(p.cast<double>());
   return g.state(g.index(k.x(), k.y(), k.z()));
@@ -96,8 +103,7 @@ TEST(MapUpdater, MaxRangeClearsFreeSpaceOnly) {
   MapOptions m;
   VoxelGrid g(smallBox(), m);
   MapUpdater u(m, CameraOptions{});
-  DepthFrame f = downFrame(1, 1.0, 30.0f);
-  f.max_range_m = 4.0;
+  const DepthFrame f = downFrame4m(1, 1.0, 30.0f);
   u.integrate(g, f);
   EXPECT_EQ(countState(g, VoxelState::Occupied), 0);
   EXPECT_EQ(countState(g, VoxelState::Free), 8);  // z = 3 .. 10; the voxel at 4 m is the ray end
@@ -111,8 +117,7 @@ TEST(MapUpdater, NoReturnPixelsCountTheUnknownVoxelsTheyCrossAndChangeNoOccupanc
   MapOptions m;
   VoxelGrid g(smallBox(), m);
   MapUpdater u(m, CameraOptions{});
-  DepthFrame f = downFrame(1, 1.0, 0.0f);
-  f.max_range_m = 4.0;
+  const DepthFrame f = downFrame4m(1, 1.0, 0.0f);
   u.integrate(g, f);
   EXPECT_EQ(countState(g, VoxelState::Unknown), g.size());
   for (std::int64_t i = 0; i < g.size(); ++i) EXPECT_EQ(g.logOdds(i), 0.0f);
@@ -143,8 +148,7 @@ TEST(MapUpdater, ANoReturnRayStopsAtAnOccupiedVoxel) {
   cloud.points_m = {Eigen::Vector3f(0.25f, 0.25f, 2.25f)};
   u.integrate(g, cloud);
   ASSERT_EQ(g.state(g.index(4, 4, 4)), VoxelState::Occupied);
-  DepthFrame f = downFrame(1, 1.0, 0.0f);
-  f.max_range_m = 4.0;
+  const DepthFrame f = downFrame4m(1, 1.0, 0.0f);
   u.integrate(g, f);
   for (int z = 5; z <= 10; ++z) EXPECT_EQ(g.noReturnFrames(g.index(4, 4, z)), 1) << z;
   EXPECT_EQ(g.noReturnFrames(g.index(4, 4, 4)), 0);
@@ -159,12 +163,10 @@ TEST(MapUpdater, NoReturnPixelsAreSampledAVoxelApartAtRange) {
   MapOptions m;
   VoxelGrid g(smallBox(), m);
   MapUpdater u(m, CameraOptions{});
-  DepthFrame f = downFrame(30, 80.0, 0.0f);
-  f.max_range_m = 4.0;
+  const DepthFrame f = downFrame4m(30, 80.0, 0.0f);
   u.integrate(g, f);
   EXPECT_EQ(u.lastStats().no_return_rays, 9);
-  DepthFrame between = downFrame(30, 80.0, 5.0f);
-  between.max_range_m = 4.0;
+  DepthFrame between = downFrame4m(30, 80.0, 5.0f);
   for (int row = 0; row < 30; ++row)
     for (int col = 0; col < 30; ++col)
       if (row % 10 != 5 || col % 10 != 5) between.depth_m[row * 30 + col] = 0.0f;
