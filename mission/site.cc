@@ -121,9 +121,9 @@ std::string boxAboveStructureNote(double structure_top_z, const Config& config) 
   std::snprintf(text, sizeof text,
                 "warning: the box's top (z = %.2f m) is %.2f m above the structure's (%.2f m): from the hull's "
                 "top (z = %.2f m) the camera's steepest ray (%.0f deg down) meets the structure's top at "
-                "%.2f m, beyond camera.max_range_m = %.2f m, so views up there see nothing while the "
-                "unknown air promises gain; a box top of at most %.2f m avoids it (--box or "
-                "mission.box_max_m)",
+                "%.2f m, beyond camera.max_range_m = %.2f m, so views up there see nothing (the planner "
+                "learns it from their first frames, but those flights are spent); a box top of at most "
+                "%.2f m avoids it (--box or mission.box_max_m)",
                 top_m, top_m - structure_top_z, structure_top_z, hull_top_m, radToDeg(steepest_rad), reach_m,
                 cam.max_range_m, largest_top_m);
   return text;

@@ -93,8 +93,9 @@ TEST(BoxAboveStructure, WarnsWhenTheHullsTopSeesNothingWithinRange) {
   EXPECT_EQ(boxAboveStructureNote(7.7, c),
             "warning: the box's top (z = 25.00 m) is 17.30 m above the structure's (7.70 m): from the hull's "
             "top (z = 30.00 m) the camera's steepest ray (88 deg down) meets the structure's top at 22.31 m, "
-            "beyond camera.max_range_m = 20.00 m, so views up there see nothing while the unknown air "
-            "promises gain; a box top of at most 22.69 m avoids it (--box or mission.box_max_m)");
+            "beyond camera.max_range_m = 20.00 m, so views up there see nothing (the planner learns it "
+            "from their first frames, but those flights are spent); a box top of at most 22.69 m avoids "
+            "it (--box or mission.box_max_m)");
   c.mission.box.max_m.z() = 22.0;
   EXPECT_EQ(boxAboveStructureNote(7.7, c), "");
   // A top of 22.695 m leaves 19.995 m to the roof: at 88 deg the ray is 20.007 m long, beyond the
