@@ -177,15 +177,26 @@ std::string saveMap(const VoxelGrid& grid, const std::string& path) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed Vector3f");
   w.putArray(reinterpret_cast<const float*>(grid.viewArray().data()), 3 * grid.viewArray().size());
   w.putArray(reinterpret_cast<const float*>(grid.surfacePointArray().data()), 3 * slots);
-  // Version 4: the grid's alignment, then the no-return counts where they are not 0.
+  // Version 4: the grid's alignment, then the no-return counts as runs of voxels where they are
+  // not 0 (air counted by the same rays lies in long runs along x).
   w.put(static_cast<std::uint8_t>(grid.alignment() == GridAlignment::BoxCorner ? 1 : 0));
-  std::vector<std::uint64_t> counted;
   const std::vector<std::uint8_t>& no_return = grid.noReturnArray();
-  for (std::size_t i = 0; i < no_return.size(); ++i)
-    if (no_return[i] != 0) counted.push_back(i);
-  w.put(static_cast<std::uint64_t>(counted.size()));
-  w.putArray(counted.data(), counted.size());
-  for (std::uint64_t i : counted) w.put(no_return[i]);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> runs;
+  for (std::size_t i = 0; i < no_return.size();) {
+    if (no_return[i] == 0) {
+      ++i;
+      continue;
+    }
+    const std::size_t start = i;
+    while (i < no_return.size() && no_return[i] != 0 && i - start < 0xffffffffu) ++i;
+    runs.emplace_back(start, static_cast<std::uint32_t>(i - start));
+  }
+  w.put(static_cast<std::uint64_t>(runs.size()));
+  for (const auto& [start, length] : runs) {
+    w.put(start);
+    w.put(length);
+    w.putArray(no_return.data() + start, length);
+  }
   const std::uint64_t checksum = fnv1a(w.bytes().data(), w.bytes().size());
   w.put(checksum);
 
@@ -287,22 +298,30 @@ VoxelGrid loadMapFile(const std::string& stem) {
   // Versions 1 and 2 have the grid at the box corner, 3 on the lattice; 4 says which, and holds
   // the no-return counts (checked once the grid's size is known).
   GridAlignment alignment = version >= 3 ? GridAlignment::OctoMapLattice : GridAlignment::BoxCorner;
-  std::vector<std::uint64_t> counted;
-  std::vector<std::uint8_t> counts;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> runs;  // start, length
+  std::vector<std::uint8_t> counts;                            // every run's counts, in order
   if (version >= 4) {
     const auto a = r.get<std::uint8_t>("the grid alignment");
     if (a > 1)
       throw InputError("map file " + vmap_path + " has grid alignment " + std::to_string(a) +
                        ": must be 0 (OctoMap lattice) or 1 (box corner)");
     alignment = a == 1 ? GridAlignment::BoxCorner : GridAlignment::OctoMapLattice;
-    const auto m = r.get<std::uint64_t>("the no-return voxel count");
-    if (m > vmap.size() / 9)
+    const auto m = r.get<std::uint64_t>("the no-return run count");
+    if (m > vmap.size() / 13)
       throw InputError("map file " + vmap_path + " is truncated: it declares " + std::to_string(m) +
-                       " voxels with no-return counts");
-    counted.resize(static_cast<std::size_t>(m));
-    counts.resize(static_cast<std::size_t>(m));
-    r.getArray(counted.data(), counted.size(), "the no-return voxel indices");
-    r.getArray(counts.data(), counts.size(), "the no-return counts");
+                       " runs of no-return counts");
+    for (std::uint64_t j = 0; j < m; ++j) {
+      const auto start = r.get<std::uint64_t>("a no-return run's start");
+      const auto length = r.get<std::uint32_t>("a no-return run's length");
+      runs.emplace_back(start, length);
+      if (runs.back().second > vmap.size() - r.pos())
+        throw InputError("map file " + vmap_path + " is truncated: no-return run " + std::to_string(j) +
+                         " declares " + std::to_string(runs.back().second) + " counts at offset " +
+                         std::to_string(r.pos()) + ", the file has " + std::to_string(vmap.size()));
+      const std::size_t at = counts.size();
+      counts.resize(at + runs.back().second);
+      r.getArray(counts.data() + at, runs.back().second, "the no-return counts");
+    }
   }
   const std::size_t body = r.pos();
   const auto checksum = r.get<std::uint64_t>("the checksum");
@@ -358,12 +377,19 @@ VoxelGrid loadMapFile(const std::string& stem) {
     grid.restore(grid.logOddsArray(), grid.stateArray(), std::move(slot_voxel), std::move(cov),
                  std::move(num_views), std::move(views), std::move(points));
     std::vector<std::uint8_t> no_return(static_cast<std::size_t>(grid.size()), 0);
-    for (std::size_t j = 0; j < counted.size(); ++j) {
-      if (counted[j] >= no_return.size() || (j > 0 && counted[j] <= counted[j - 1]) || counts[j] == 0)
-        throw InputError("no-return entry " + std::to_string(j) + " (voxel " + std::to_string(counted[j]) +
-                         ", count " + std::to_string(counts[j]) +
-                         ") breaks the rule: voxel indices increasing and inside the grid, counts > 0");
-      no_return[counted[j]] = counts[j];
+    std::uint64_t end = 0;  // of the previous run
+    std::size_t at = 0;
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      const auto [start, length] = runs[j];
+      const bool zero = std::find(counts.begin() + at, counts.begin() + at + length, 0) != counts.begin() + at + length;
+      if (length == 0 || start < end || start > no_return.size() || length > no_return.size() - start || zero)
+        throw InputError("no-return run " + std::to_string(j) + " (voxels " + std::to_string(start) + " to " +
+                         std::to_string(start + length) + ") breaks the rule: runs of 1 or more counts, each "
+                         "after the previous one and inside the grid's " + std::to_string(no_return.size()) +
+                         " voxels, every count > 0");
+      std::copy(counts.begin() + at, counts.begin() + at + length, no_return.begin() + start);
+      end = start + length;
+      at += length;
     }
     grid.restoreNoReturnFrames(std::move(no_return));
   } catch (const InputError& e) {

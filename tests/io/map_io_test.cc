@@ -254,52 +254,54 @@ TEST_F(MapIoTest, AVersion3MapLoadsWithoutNoReturnCounts) {
   EXPECT_EQ(loaded.alignment(), GridAlignment::OctoMapLattice);
 }
 
-TEST_F(MapIoTest, RejectsBadNoReturnEntries) {
-  // A map with two counted voxels; then their indices swapped (not increasing), one moved out of
-  // the grid, a count of 0: each named, with the file.
+TEST_F(MapIoTest, RejectsBadNoReturnRuns) {
+  // Counts on voxels 5, 6 and 9: two runs, (5, 2: counts 1, 3) and (9, 1: count 2). Then the
+  // second run moved onto the first, out of the grid, emptied, or a count of 0: each named, with
+  // the file. And the counts saturate at 255 and survive the round trip.
   const std::string stem = (dir_ / "nr").string();
   VoxelGrid g(state().box(), state().options());
   g.addNoReturnFrame(5);
+  for (int k = 0; k < 3; ++k) g.addNoReturnFrame(6);
   g.addNoReturnFrame(9);
   g.addNoReturnFrame(9);
   saveMap(g, stem);
   EXPECT_TRUE(loadMap(stem) == g);
-  EXPECT_EQ(loadMap(stem).noReturnFrames(9), 2);
-  EXPECT_EQ(loadMap(stem).noReturnFrames(6), 0);
-  // Saturating at 255.
+  EXPECT_EQ(loadMap(stem).noReturnFrames(6), 3);
+  EXPECT_EQ(loadMap(stem).noReturnFrames(7), 0);
   VoxelGrid many = g;
   for (int k = 0; k < 300; ++k) many.addNoReturnFrame(7);
   EXPECT_EQ(many.noReturnFrames(7), 255);
   saveMap(many, stem + "_many");
   EXPECT_TRUE(loadMap(stem + "_many") == many);
+  // The end of the file: u64 m = 2, [u64 5, u32 2, u8 1, u8 3], [u64 9, u32 1, u8 2], u64 checksum.
   const std::string vmap = slurp(stem + ".vmap");
-  // Layout of the end: u64 m = 2, u64 5, u64 9, u8 1, u8 2, u64 checksum.
-  const std::size_t counts_at = vmap.size() - 8 - 2, indices_at = counts_at - 16;
+  const std::size_t second = vmap.size() - 8 - 13, first = second - 14, m_at = first - 8;
+  ASSERT_EQ(vmap[m_at], 2);
+  ASSERT_EQ(vmap[first], 5);
+  ASSERT_EQ(vmap[first + 8], 2);
+  ASSERT_EQ(vmap[second], 9);
   auto resign = [](std::string v) {
     v.resize(v.size() - 8);
-    std::uint64_t h = 1469598103934665603ull;
+    std::uint64_t h = 1469598103934665603ull;  // map_io's FNV-1a 64 (docs/map_format.md)
     for (unsigned char c : v) h = (h ^ c) * 1099511628211ull;
     for (int b = 0; b < 8; ++b) v.push_back(static_cast<char>((h >> (8 * b)) & 0xff));
     return v;
   };
-  ASSERT_EQ(vmap[indices_at], 5);
-  ASSERT_EQ(vmap[indices_at + 8], 9);
-  std::string swapped = vmap;
-  swapped[indices_at] = 9;
-  swapped[indices_at + 8] = 5;
-  spit(stem + ".vmap", resign(swapped));
-  const std::string e1 = loadError(stem);
-  EXPECT_EQ(e1, "map file " + stem + ".vmap: no-return entry 1 (voxel 5, count 2) breaks the rule: voxel indices "
-                "increasing and inside the grid, counts > 0");
-  std::string outside = vmap;
-  outside[indices_at + 8 + 6] = 1;  // voxel 9 + 2^48
-  spit(stem + ".vmap", resign(outside));
-  EXPECT_NE(loadError(stem).find("no-return entry 1 (voxel 281474976710665, count 2) breaks the rule"),
-            std::string::npos);
-  std::string zero = vmap;
-  zero[counts_at] = 0;
-  spit(stem + ".vmap", resign(zero));
-  EXPECT_NE(loadError(stem).find("no-return entry 0 (voxel 5, count 0) breaks the rule"), std::string::npos);
+  auto errorWith = [&](std::size_t at, char byte) {
+    std::string bad = vmap;
+    bad[at] = byte;
+    spit(stem + ".vmap", resign(bad));
+    return loadError(stem);
+  };
+  const std::string rule =
+      ") breaks the rule: runs of 1 or more counts, each after the previous one and inside the grid's " +
+      std::to_string(g.size()) + " voxels, every count > 0";
+  EXPECT_EQ(errorWith(second, 6), "map file " + stem + ".vmap: no-return run 1 (voxels 6 to 7" + rule);
+  EXPECT_EQ(errorWith(second + 6, 1), "map file " + stem + ".vmap: no-return run 1 (voxels 281474976710665 to "
+                                      "281474976710666" + rule);
+  EXPECT_EQ(errorWith(first + 13, 0), "map file " + stem + ".vmap: no-return run 0 (voxels 5 to 7" + rule);
+  // A run of length 0 shifts the bytes that follow: the file no longer ends where it should.
+  EXPECT_NE(errorWith(second + 8, 0).find("unexpected trailing bytes"), std::string::npos);
 }
 
 }  // namespace
