@@ -95,7 +95,7 @@ Command addIntegrateCommand(CLI::App& app) {
       progress("checked " + std::to_string(i + 1) + " of " + std::to_string(n) + " frames");
     }
     MapUpdater updater(map.options(), setup.config.camera);
-    std::int64_t occupied = 0, free = 0;
+    std::int64_t occupied = 0, free = 0, no_return = 0;
     std::size_t saved = 0;  // frames of this call in the checkpoint on disk
     int checkpoints = 0;
     Clock::time_point last_checkpoint = Clock::now();
@@ -128,6 +128,7 @@ Command addIntegrateCommand(CLI::App& app) {
       unreported.push_back(f.origin_m());
       occupied += updater.lastStats().occupied_updates;
       free += updater.lastStats().free_updates;
+      no_return += updater.lastStats().no_return_voxels;
       const bool last = i + 1 == n;
       if (last || static_cast<int>(i + 1 - saved) >= flags->checkpoint_frames ||
           secondsSince(last_checkpoint) >= flags->checkpoint_s)
@@ -137,7 +138,8 @@ Command addIntegrateCommand(CLI::App& app) {
     }
     std::cout << "integrated " << n << " frame(s) into " << (created ? "a new map " : "")
               << io::mapStem(flags->map) << ".vmap (" << occupied << " occupied and " << free
-              << " free voxel updates; " << checkpoints << " checkpoint(s))\n";
+              << " free voxel updates, " << no_return << " unknown voxels crossed by no-return rays; "
+              << checkpoints << " checkpoint(s))\n";
     return 0;
   };
   return command;

@@ -409,6 +409,13 @@ TEST(Replanning, RenderIntegrateNextEndToEnd) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(dir + "/map.ot"));
   EXPECT_TRUE(fs::exists(dir + "/map.vmap"));
+  // The frames' top rows look over the house into the air beyond the range: their no-returns
+  // count unknown voxels (docs/model.md 27), and integrate says how many.
+  const std::string crossed = " unknown voxels crossed by no-return rays";
+  const std::size_t at = r.out.find(crossed);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::size_t from = r.out.rfind(' ', at - 1) + 1;
+  EXPECT_GT(std::stol(r.out.substr(from, at - from)), 1000) << r.out;
   writeFile(dir + "/state.json",
             R"({"position_m": [0, -14, 5], "elapsed_s": 30, "direction_of_motion": [0, 1, 0]})");
   r = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir +
