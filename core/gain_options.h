@@ -33,8 +33,9 @@ struct GainOptions {
   std::string balance = "per_decision";
   // A candidate is worth flying to when its gain per metre of path reaches this share of a
   // new-surface frame (every ray meets one unknown voxel at the hull offset) per frame spacing
-  // (MissionOptions::stop_when_explored).
-  double worth_fraction = 0.0003;
+  // (MissionOptions::stop_when_explored). 0.0001: a new voxel per 3 m flown (docs/model.md 27;
+  // 0.0003, one per metre, until the no-return evidence took the air's gain away).
+  double worth_fraction = 0.0001;
   double gain_scale = 0.3;                     // with balance gain_scale (docs/model.md)
   // How the candidates' gains are evaluated (docs/model.md 23): "exhaustive" every predicted
   // frame and ray of every candidate; "screened" first a screen of every candidate (the rays of
