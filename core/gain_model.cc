@@ -26,8 +26,11 @@ const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g, int no_retur
   const std::uint8_t* nr = g.noReturnArray().data();
   constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::Free);
   constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::Unknown);
-  // Passable voxels: free, or unknown and expected empty (GainOptions::no_return_frames).
-  std::vector<std::uint8_t> others(static_cast<std::size_t>(nx)), passable(static_cast<std::size_t>(nx));
+  // Passable voxels: free, or unknown and expected empty (GainOptions::no_return_frames); the same
+  // for every octant, so found once.
+  std::vector<std::uint8_t> passable(static_cast<std::size_t>(n)), others(static_cast<std::size_t>(nx));
+  for (std::int64_t i = 0; i < n; ++i)
+    passable[i] = (st[i] == kFree) | ((st[i] == kUnknown) & detail::expectedEmpty(nr[i], no_return_frames));
   for (int o = 0; o < 8; ++o) {
     const int sx = (o & 1) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 4) ? -1 : 1;
     std::uint8_t* e = octant_distance->data() + o * n;
@@ -41,12 +44,7 @@ const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g, int no_retur
       for (int yc = 0; yc < ny; ++yc) {
         const int y = sy > 0 ? ny - 1 - yc : yc;
         const bool hy = y + sy >= 0 && y + sy < ny;
-        const std::uint8_t* s_row = st + g.index(0, y, z);
-        const std::uint8_t* nr_row = nr + g.index(0, y, z);
-        std::uint8_t* pass = passable.data();
-        for (int x = 0; x < nx; ++x)
-          pass[x] = (s_row[x] == kFree) |
-                    ((no_return_frames > 0) & (s_row[x] == kUnknown) & (nr_row[x] >= no_return_frames));
+        const std::uint8_t* pass = passable.data() + g.index(0, y, z);
         std::uint8_t* row = e + g.index(0, y, z);
         std::uint8_t* m = others.data();
         std::fill(m, m + nx, std::uint8_t{254});

@@ -57,6 +57,12 @@ inline PolicyParams policyParams(const GainOptions& gain, const DepthModel& dept
   return p;
 }
 
+// docs/model.md 27: an unknown voxel with `count` no-return frames is expected empty under the
+// threshold GainOptions::no_return_frames (0: never).
+inline bool expectedEmpty(int count, int no_return_frames) {
+  return (no_return_frames > 0) & (count >= no_return_frames);
+}
+
 template <class S>
 inline double occupancyOf(const S& s, double p_unknown) {
   if (s.state() == VoxelState::Unknown) return p_unknown;
@@ -186,8 +192,7 @@ struct ExpectedUncertaintyPolicy {
       case VoxelState::Unknown:
         break;
     }
-    // docs/model.md 27: no-return rays of enough frames crossed it: expected empty, like free.
-    if (p.no_return_frames > 0 && s.noReturnFrames() >= p.no_return_frames) return true;
+    if (expectedEmpty(s.noReturnFrames(), p.no_return_frames)) return true;  // passed like free space
     if (s.firstVisit()) {
       const double r2 = (s.center() - f.view_m).squaredNorm();
       const double lat = r2 * p.depth.lat_per_r2;

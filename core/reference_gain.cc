@@ -18,27 +18,22 @@ ReferenceSideData makeReferenceSideData(const VoxelGrid& grid) {
   side.sigma_max_sq_m2 = grid.options().sigma_max_sq_m2;
   side.occupied_threshold_log_odds = grid.occupiedThresholdLogOdds();
   octomap::OcTree keyer(grid.voxelSize());
-  for (std::int32_t s = 0; s < grid.numSlots(); ++s) {
-    const std::int64_t i = grid.slotVoxel(s);
+  auto keyOf = [&](std::int64_t i, octomap::OcTreeKey& key) {
     const Eigen::Vector3d c = grid.center(i);
+    return keyer.coordToKeyChecked(
+        octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())), key);
+  };
+  for (std::int32_t s = 0; s < grid.numSlots(); ++s) {
     octomap::OcTreeKey key;
-    if (!keyer.coordToKeyChecked(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
-                                                  static_cast<float>(c.z())),
-                                 key))
-      continue;
+    if (!keyOf(grid.slotVoxel(s), key)) continue;
     ReferenceSideData::Surface& surf = side.surfaces[key];
     const double* info = &grid.surfaceInformationArray()[kInformationEigenSize * static_cast<std::size_t>(s)];
     std::copy(info, info + kInformationEigenSize, surf.information.begin());
     for (int k = 0; k < grid.numViews(s); ++k) surf.views.push_back(grid.view(s, k));
   }
   for (std::int64_t i = 0; i < grid.size(); ++i) {
-    if (grid.noReturnFrames(i) == 0) continue;
-    const Eigen::Vector3d c = grid.center(i);
     octomap::OcTreeKey key;
-    if (keyer.coordToKeyChecked(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
-                                                 static_cast<float>(c.z())),
-                                key))
-      side.no_return_frames[key] = grid.noReturnFrames(i);
+    if (grid.noReturnFrames(i) != 0 && keyOf(i, key)) side.no_return_frames[key] = grid.noReturnFrames(i);
   }
   return side;
 }
