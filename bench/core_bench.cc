@@ -118,6 +118,24 @@ void BM_FrameGain(benchmark::State& state) {
 }
 BENCHMARK(BM_FrameGain)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// The baselines compare runs (MODEL 9) on the same state and poses, 64 x 64 rays, dense engine.
+// Arg 0: proximity_count; 1: vasquez_gomez.
+void BM_BaselineFrameGain(benchmark::State& state) {
+  GainOptions gain;
+  gain.model = state.range(0) == 0 ? "proximity_count" : "vasquez_gomez";
+  gain.rays_per_axis = 64;
+  const VoxelGrid& grid = benchState();
+  const auto model = makeGainModel(gain, CameraOptions{}, MapOptions{});
+  const std::vector<Pose> poses = benchmarkGainPoses();
+  GainScratch scratch;
+  model->frameGain(grid, poses[0], scratch);
+  const std::int64_t s0 = scratch.voxel_steps;
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(model->frameGain(grid, poses[k++ % poses.size()], scratch));
+  state.counters["voxel_steps_per_frame"] = static_cast<double>(scratch.voxel_steps - s0) / state.iterations();
+}
+BENCHMARK(BM_BaselineFrameGain)->ArgName("model")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The octant free-space fields of the gain's walk, rebuilt once per map change (per decision and
 // scoring thread).
 // A candidate's path gain (MODEL 6, distinct voxels): a 40 m straight path past the half-explored
@@ -152,16 +170,18 @@ void BM_PathGain(benchmark::State& state) {
 }
 BENCHMARK(BM_PathGain)->ArgsProduct({{0, 1}, {0, 1}})->ArgNames({"screen", "large"})->Unit(benchmark::kMillisecond);
 
+// rule 0: the paper's gain (free state); 1: Vasquez-Gomez's free band (an occupancy per voxel).
 void BM_OctantFields(benchmark::State& state) {
   const VoxelGrid& grid = state.range(0) == 1 ? largeBenchState() : benchState();
+  const PassRule rule = state.range(1) == 1 ? PassRule::FreeBand : PassRule::FreeState;
   GainScratch scratch;
   for (auto _ : state) {
-    scratch.octant_distance_revision = ~std::uint64_t{0};  // force the rebuild
-    benchmark::DoNotOptimize(scratch.octantDistance(grid));
+    scratch.octant_key.revision = ~std::uint64_t{0};  // force the rebuild
+    benchmark::DoNotOptimize(scratch.octantDistance(grid, rule, 0, 0.5));
   }
   state.counters["voxels"] = static_cast<double>(grid.size());
 }
-BENCHMARK(BM_OctantFields)->Arg(0)->Arg(1)->ArgName("large")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OctantFields)->ArgsProduct({{0, 1}, {0, 1}})->ArgNames({"large", "rule"})->Unit(benchmark::kMillisecond);
 
 // Both engines timed in one loop on identical rays and map; the counter is the ratio.
 void BM_FrameGainSpeedup(benchmark::State& state) {

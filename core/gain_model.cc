@@ -13,10 +13,20 @@ void GainScratch::beginFrame(std::int64_t n) {
   visited.assign(static_cast<std::size_t>((n + 63) / 64), 0);  // no allocation once sized
 }
 
-const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g, int no_return_frames) {
+const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g, PassRule rule, int no_return_frames,
+                                                double unknown_occupancy) {
   const std::int64_t n = g.size();
-  if (octant_distance && octant_distance_grid == g.instanceId() && octant_distance_revision == g.stateRevision() &&
-      octant_distance_no_return == no_return_frames && static_cast<std::int64_t>(octant_distance->size()) == 8 * n)
+  OctantKey key;
+  key.grid = g.instanceId();
+  key.rule = rule;
+  if (rule == PassRule::FreeState) {
+    key.revision = g.stateRevision();
+    key.no_return_frames = no_return_frames;
+  } else {  // the band rules read occupancies, not counts
+    key.revision = g.occupancyRevision();
+    key.unknown_occupancy = unknown_occupancy;
+  }
+  if (octant_distance && octant_key == key && static_cast<std::int64_t>(octant_distance->size()) == 8 * n)
     return octant_distance->data();
   // Shared fields are never written: another scratch may be reading them.
   if (!octant_distance || octant_distance.use_count() > 1) octant_distance = std::make_shared<OctantFields>();
@@ -24,13 +34,19 @@ const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g, int no_retur
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::uint8_t* st = g.stateArray().data();
   const std::uint8_t* nr = g.noReturnArray().data();
-  constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::Free);
-  constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::Unknown);
-  // Passable voxels: free, or unknown and expected empty (GainOptions::no_return_frames); the same
-  // for every octant, so found once.
+  const float* lo = g.logOddsArray().data();
+  // The passable voxels are the same for every octant, so found once.
   std::vector<std::uint8_t> passable(static_cast<std::size_t>(n)), others(static_cast<std::size_t>(nx));
-  for (std::int64_t i = 0; i < n; ++i)
-    passable[i] = (st[i] == kFree) | ((st[i] == kUnknown) & detail::expectedEmpty(nr[i], no_return_frames));
+  if (rule == PassRule::FreeState) {  // the paper's gain: no occupancy to compute
+    constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::Free);
+    constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::Unknown);
+    for (std::int64_t i = 0; i < n; ++i)
+      passable[i] = (st[i] == kFree) | ((st[i] == kUnknown) & detail::expectedEmpty(nr[i], no_return_frames));
+  } else {
+    for (std::int64_t i = 0; i < n; ++i)
+      passable[i] = detail::passableVoxel(rule, static_cast<VoxelState>(st[i]), lo[i], nr[i], no_return_frames,
+                                          unknown_occupancy);
+  }
   for (int o = 0; o < 8; ++o) {
     const int sx = (o & 1) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 4) ? -1 : 1;
     std::uint8_t* e = octant_distance->data() + o * n;
@@ -70,9 +86,7 @@ const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g, int no_retur
       }
     }
   }
-  octant_distance_grid = g.instanceId();
-  octant_distance_revision = g.stateRevision();
-  octant_distance_no_return = no_return_frames;
+  octant_key = key;
   return octant_distance->data();
 }
 
@@ -194,9 +208,12 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   typename Policy::Frame frame;
   frame.view_m = view.position_m;
   std::int64_t steps = 0;
-  // The paper's gain skips free space (the same voxels reach the policy, in fewer steps).
-  constexpr bool kSkipFree = std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value;
-  const std::uint8_t* octant_fields = kSkipFree ? scratch.octantDistance(g, policy.p.no_return_frames) : nullptr;
+  // Gains with a pass rule skip the voxels it passes (the same voxels reach the policy, in fewer
+  // steps; docs/model.md 28).
+  constexpr bool kSkip = Policy::kPass != PassRule::None;
+  const std::uint8_t* octant_fields =
+      kSkip ? scratch.octantDistance(g, Policy::kPass, policy.p.no_return_frames, policy.p.unknown_occupancy)
+            : nullptr;
   const int origin_key[3] = {f.keyOf(o.x()), f.keyOf(o.y()), f.keyOf(o.z())};  // shared by unclipped rays
   detail::SkippingWalk walk;
   {
@@ -226,19 +243,33 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
       continue;  // the ray misses the box
     typename Policy::Ray ray;
     policy.beginRay(ray);
-    if constexpr (kSkipFree) {
+    if constexpr (kSkip) {
       if (walk.startUnit(f, o, origin_key, dir, inv, t_from, static_cast<double>(range))) {
         const std::uint8_t* free_distance = octant_fields + walk.octant() * g.size();
-        const auto non_free = [&](std::int64_t i, const int* key) {
+        std::int64_t seen_at = steps;  // `steps` when the policy last saw a voxel of this ray
+        bool go_on = true;             // its last visit's answer
+        const auto visit = [&](std::int64_t i, const int* key) {
           s.i = i;
           s.st = static_cast<VoxelState>(state[i]);
           s.key[0] = key[0];
           s.key[1] = key[1];
           s.key[2] = key[2];
-          return policy.visit(s, ray, frame);
+          seen_at = steps;
+          return go_on = policy.visit(s, ray, frame);
+        };
+        const auto non_free = [&](std::int64_t i, const int* key) {
+          if (steps - 1 > seen_at) policy.passed(ray);  // passable voxels came before this one
+          return visit(i, key) && policy.skipping(ray);
         };
         while (walk.step(free_distance, steps, non_free)) {
         }
+        // A policy that stopped skipping (proximity count behind its surface) sees the rest of
+        // the ray voxel by voxel.
+        if (go_on && !policy.skipping(ray))
+          while (walk.advance()) {
+            ++steps;
+            if (!visit(walk.i, walk.r.key)) break;
+          }
       }
     } else {
       // From one voxel before the entry point (or o): the same voxels inside the box as from o.
@@ -294,8 +325,8 @@ class DenseGainModel final : public GainModel {
     return pathGain(grid, views, screen_rays_, scratch);
   }
   void prepare(const VoxelGrid& grid, GainScratch& scratch) const override {
-    if constexpr (std::is_same<Policy, detail::ExpectedUncertaintyPolicy>::value)
-      scratch.octantDistance(grid, policy_.p.no_return_frames);
+    if constexpr (Policy::kPass != PassRule::None)
+      scratch.octantDistance(grid, Policy::kPass, policy_.p.no_return_frames, policy_.p.unknown_occupancy);
   }
 
  private:

@@ -18,6 +18,15 @@
 
 namespace vantage {
 
+// Which voxels a gain's walk passes without a call to the gain's logic (docs/model.md 28): those
+// whose visit could change nothing but the fact that the ray passed a voxel.
+enum class PassRule : std::uint8_t {
+  None,               // every voxel is visited (the entropy baselines read every occupancy)
+  FreeState,          // free, or unknown and expected empty (the paper's gain, docs/model.md 27)
+  BelowOccupiedBand,  // occupancy <= 0.8 (proximity count, up to the first occupied voxel)
+  FreeBand,           // occupancy < 0.2 (Vasquez-Gomez, up to the voxel that classes the ray)
+};
+
 // Per-thread scratch of the gain engine: a visited bit per voxel so that a voxel counts once per
 // frame (n / 8 bytes, small enough to stay in the first-level caches where a stamp per voxel would
 // not). Sized on first use; no allocation per call afterwards.
@@ -29,23 +38,33 @@ struct GainScratch {
   // The free-space fields of `grid`, one per octant of ray directions (8 x n bytes; octant o =
   // (sx < 0) + 2 (sy < 0) + 4 (sz < 0)): for each voxel v, 0 if it is not passable, otherwise the
   // largest E <= 255 such that the cube of E^3 voxels v + (i sx, j sy, k sz), 0 <= i, j, k < E, is
-  // passable (voxels outside the grid count as passable). Passable: free, or, when
-  // no_return_frames > 0, unknown with at least that many no-return frames (expected empty,
-  // docs/model.md 27). Recomputed when the grid object, its states or counts, or the threshold
-  // changed. The paper's gain uses them to skip the space it passes through without a gain (same
-  // value, fewer steps).
-  const std::uint8_t* octantDistance(const VoxelGrid& grid, int no_return_frames = 0);
+  // passable (voxels outside the grid count as passable). Passable by `rule`: FreeState with
+  // no_return_frames (0: off; > 0: unknown voxels with at least that many no-return frames
+  // count), the band rules with unknown voxels at occupancy `unknown_occupancy` (MODEL 9). Cached:
+  // recomputed when the grid object, its states, occupancies or counts, or the rule changed. The
+  // gains use them to skip the space they pass through without a value (same value, fewer steps).
+  const std::uint8_t* octantDistance(const VoxelGrid& grid, PassRule rule, int no_return_frames,
+                                     double unknown_occupancy);
+  const std::uint8_t* octantDistance(const VoxelGrid& grid, int no_return_frames = 0) {
+    return octantDistance(grid, PassRule::FreeState, no_return_frames, 0.5);
+  }
   // Shares the fields `other` holds (read only: a recomputation makes fields of its own).
   void shareOctantFields(const GainScratch& other) {
     octant_distance = other.octant_distance;
-    octant_distance_grid = other.octant_distance_grid;
-    octant_distance_revision = other.octant_distance_revision;
-    octant_distance_no_return = other.octant_distance_no_return;
+    octant_key = other.octant_key;
   }
   using OctantFields = std::vector<std::uint8_t, LargeBufferAllocator<std::uint8_t>>;
   std::shared_ptr<OctantFields> octant_distance;
-  std::uint64_t octant_distance_grid = 0, octant_distance_revision = 0;
-  int octant_distance_no_return = 0;
+  struct OctantKey {
+    std::uint64_t grid = 0, revision = 0;
+    PassRule rule = PassRule::None;
+    int no_return_frames = 0;
+    double unknown_occupancy = 0.0;
+    bool operator==(const OctantKey& o) const {
+      return grid == o.grid && revision == o.revision && rule == o.rule && no_return_frames == o.no_return_frames &&
+             unknown_occupancy == o.unknown_occupancy;
+    }
+  } octant_key;
 };
 
 class GainModel {
@@ -60,8 +79,8 @@ class GainModel {
   virtual double screenGain(const VoxelGrid& grid, const std::vector<Pose>& views, GainScratch& scratch) const = 0;
   // Gain of one frame.
   virtual double frameGain(const VoxelGrid& grid, const Pose& view, GainScratch& scratch) const = 0;
-  // Computes in `scratch` what the model derives from the whole grid (the paper's gain: its
-  // free-space fields), so that it can be shared with other threads' scratch before scoring
+  // Computes in `scratch` what the model derives from the whole grid (its free-space fields,
+  // unless its rule is PassRule::None), so that it can be shared with other threads' scratch before scoring
   // (GainScratch::shareOctantFields). Optional: the gains compute it on first use.
   virtual void prepare(const VoxelGrid& grid, GainScratch& scratch) const = 0;
   // true for the baselines: utility = gain normalised over the candidates, no cost (MODEL 9).

@@ -14,6 +14,7 @@
 #include "core/camera.h"
 #include "core/covariance_intersection.h"
 #include "core/depth_uncertainty.h"
+#include "core/gain_model.h"
 #include "core/gain_options.h"
 #include "core/rank_one_ci.h"
 #include "core/voxel_grid.h"
@@ -63,10 +64,14 @@ inline bool expectedEmpty(int count, int no_return_frames) {
   return (no_return_frames > 0) & (count >= no_return_frames);
 }
 
+inline double occupancyOf(VoxelState state, float log_odds, double p_unknown) {
+  if (state == VoxelState::Unknown) return p_unknown;
+  return 1.0 / (1.0 + std::exp(-static_cast<double>(log_odds)));
+}
 template <class S>
 inline double occupancyOf(const S& s, double p_unknown) {
   if (s.state() == VoxelState::Unknown) return p_unknown;
-  return 1.0 / (1.0 + std::exp(-static_cast<double>(s.logOdds())));
+  return occupancyOf(s.state(), s.logOdds(), p_unknown);
 }
 inline double entropyOf(double p) {
   if (!(p > 0.0) || !(p < 1.0)) return 0.0;
@@ -74,6 +79,25 @@ inline double entropyOf(double p) {
 }
 enum class Band { Free, Unknown, Occupied };
 inline Band bandOf(double p) { return p < 0.2 ? Band::Free : (p > 0.8 ? Band::Occupied : Band::Unknown); }
+
+// Whether a voxel is passable under `rule` (GainScratch::octantDistance): the very tests the
+// policies below make, so that a voxel the walk passes is one whose visit would only have passed
+// it (docs/model.md 28). A policy with a rule other than None also says, with skipping(ray),
+// whether its ray may still pass voxels, and records with passed(ray) that it passed some.
+inline bool passableVoxel(PassRule rule, VoxelState state, float log_odds, int no_return, int no_return_frames,
+                          double p_unknown) {
+  switch (rule) {
+    case PassRule::None:
+      return false;
+    case PassRule::FreeState:
+      return state == VoxelState::Free || (state == VoxelState::Unknown && expectedEmpty(no_return, no_return_frames));
+    case PassRule::BelowOccupiedBand:
+      return bandOf(occupancyOf(state, log_odds, p_unknown)) != Band::Occupied;
+    case PassRule::FreeBand:
+      return bandOf(occupancyOf(state, log_odds, p_unknown)) == Band::Free;
+  }
+  return false;
+}
 
 // MODEL 5: gain of an unknown voxel at range r, 1/2 ln(det(smax I) / det(Sigma_first)): Sigma_first
 // has sigma_max^2 along the ray and sigma_lat^2 = (r sigma_img / f)^2 twice across it, so the
@@ -158,6 +182,7 @@ template <class S>
 
 // ---- expected_uncertainty (the paper's, MODEL 5) ----
 struct ExpectedUncertaintyPolicy {
+  static constexpr PassRule kPass = PassRule::FreeState;  // passes free and expected-empty voxels
   PolicyParams p;
   // The unknown voxels' gains p_vis (ln(sigma_max^2 / k^2) - ln r^2), k = sigma_img / f, summed per
   // visibility class: the j-th unknown voxel of a ray has p_vis = (1 - p_unknown)^j whatever the
@@ -214,6 +239,8 @@ struct ExpectedUncertaintyPolicy {
     ++r.j;
     return r.p_vis >= p.min_visibility;
   }
+  bool skipping(const Ray&) const { return true; }
+  void passed(Ray&) const {}
   void endRay(Ray&, Frame&) const {}
   double value(const Frame& f) const {
     const double per_voxel = std::log(p.depth.sigma_max_sq / p.depth.lat_per_r2);
@@ -230,6 +257,7 @@ struct ExpectedUncertaintyPolicy {
 // ---- occlusion_aware / unobserved_voxel (Isler et al.) ----
 template <bool kUnknownOnly>
 struct VisibilityEntropyPolicy {
+  static constexpr PassRule kPass = PassRule::None;
   PolicyParams p;
   struct Ray { double p_vis = 1.0; };
   struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
@@ -248,6 +276,7 @@ struct VisibilityEntropyPolicy {
 
 // ---- rear_side_voxel ----
 struct RearSideVoxelPolicy {
+  static constexpr PassRule kPass = PassRule::None;
   PolicyParams p;
   struct Ray { bool prev_unknown = false; };
   struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
@@ -268,6 +297,7 @@ struct RearSideVoxelPolicy {
 
 // ---- rear_side_entropy ----
 struct RearSideEntropyPolicy {
+  static constexpr PassRule kPass = PassRule::None;
   PolicyParams p;
   struct Ray { double p_vis = 1.0, run = 0.0; };
   struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
@@ -294,10 +324,15 @@ struct RearSideEntropyPolicy {
 
 // ---- proximity_count ----
 struct ProximityCountPolicy {
+  // Up to its surface a ray only looks for a voxel above the unknown band; behind it, it reads
+  // every voxel.
+  static constexpr PassRule kPass = PassRule::BelowOccupiedBand;
   PolicyParams p;
   struct Ray { bool behind = false; double t_surface = 0.0; };
   struct Frame { double sum = 0.0; Eigen::Vector3d view_m; };
   void beginRay(Ray& r) const { r = Ray{}; }
+  bool skipping(const Ray& r) const { return !r.behind; }
+  void passed(Ray&) const {}
   template <class S>
   bool visit(S& s, Ray& r, Frame& f) const {
     const Band b = bandOf(occupancyOf(s, p.unknown_occupancy));
@@ -326,10 +361,14 @@ inline double areaFactor(double x, double a) {
   return (-2.0 * x * x * x + (3.0 * a + 3.0) * x * x - 6.0 * a * x + (3.0 * a - 1.0)) / (am1 * am1 * am1);
 }
 struct VasquezGomezPolicy {
+  // A ray is classed by its first voxel out of the free band, and by whether a free one came first.
+  static constexpr PassRule kPass = PassRule::FreeBand;
   PolicyParams p;
   struct Ray { bool seen_free = false; };
   struct Frame { double occupied = 0, occplane = 0, unobserved = 0; Eigen::Vector3d view_m; };
   void beginRay(Ray& r) const { r.seen_free = false; }
+  bool skipping(const Ray&) const { return true; }
+  void passed(Ray& r) const { r.seen_free = true; }
   template <class S>
   bool visit(S& s, Ray& r, Frame& f) const {
     const Band b = bandOf(occupancyOf(s, p.unknown_occupancy));
@@ -355,6 +394,7 @@ struct VasquezGomezPolicy {
 
 // ---- average_entropy ----
 struct AverageEntropyPolicy {
+  static constexpr PassRule kPass = PassRule::None;
   PolicyParams p;
   struct Ray { double h = 0.0; int n = 0; };
   struct Frame { double sum = 0.0; int rays = 0; Eigen::Vector3d view_m; };

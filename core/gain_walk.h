@@ -239,8 +239,12 @@ struct SkippingWalk {
       i = indexOf();
       return true;
     }
+    return advance();
+  }
+  // Moves to the next voxel without skipping; false when the ray is over or left the grid.
+  bool advance() {
     const int dim = r.next();
-    if (dim < 0 || !inside()) return false;  // over, or left the grid
+    if (dim < 0 || !inside()) return false;
     i += index_step[dim];
     return true;
   }

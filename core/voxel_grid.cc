@@ -89,9 +89,14 @@ void VoxelGrid::updateInformation(std::int32_t s) {
 }
 
 void VoxelGrid::setLogOdds(std::int64_t i, float l) {
-  log_odds_[i] = l;
   const auto st = static_cast<std::uint8_t>(l > threshold_log_odds_ ? VoxelState::Occupied : VoxelState::Free);
-  if (state_[i] != st) ++stamp_.revision;
+  if (state_[i] != st) {
+    ++stamp_.revision;
+    ++stamp_.occupancy_revision;
+  } else if (!(log_odds_[i] == l)) {
+    ++stamp_.occupancy_revision;
+  }
+  log_odds_[i] = l;
   state_[i] = st;
 }
 
@@ -176,6 +181,7 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
   for (std::size_t s = 0; s < slots; ++s) updateInformation(static_cast<std::int32_t>(s));
   no_return_.assign(static_cast<std::size_t>(n), 0);
   ++stamp_.revision;
+  ++stamp_.occupancy_revision;
 }
 
 void VoxelGrid::restoreNoReturnFrames(std::vector<std::uint8_t> counts) {

@@ -208,8 +208,11 @@ class VoxelGrid {
 
   // Identity of this grid object (new for every copy) and a counter bumped whenever a voxel
   // changes state or no-return count: caches derived from them (GainScratch) key on the pair.
+  // occupancyRevision() is bumped whenever a voxel's log-odds (or state) changes: for caches
+  // that read occupancies (the baselines' free-space fields).
   std::uint64_t instanceId() const { return stamp_.id; }
   std::uint64_t stateRevision() const { return stamp_.revision; }
+  std::uint64_t occupancyRevision() const { return stamp_.occupancy_revision; }
 
   // Restores the whole state from raw arrays (serialisation); sizes are checked, InputError. The
   // no-return counts start at 0 (restoreNoReturnFrames).
@@ -248,11 +251,13 @@ class VoxelGrid {
   struct Stamp {
     std::uint64_t id = next();
     std::uint64_t revision = 0;
+    std::uint64_t occupancy_revision = 0;
     Stamp() = default;
     Stamp(const Stamp&) : id(next()) {}
     Stamp& operator=(const Stamp&) {
       id = next();
       revision = 0;
+      occupancy_revision = 0;
       return *this;
     }
     static std::uint64_t next() {

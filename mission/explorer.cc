@@ -615,13 +615,11 @@ struct Explorer::Impl {
     if (latched) d.t_critical = std::min(d.t_critical, t_latched_s);  // the ramp starts there
     d.time_cost_active = mo.time_cost && latched;
     const WeightRamp ramp = weightRamp(config.cost, d.t_critical, mo.time_limit_s, mo.reserve_s);
-    // The scoring threads' state; the free-space fields of the paper's gain are computed here,
-    // once, while the hull is being wrapped, and copied to the other threads.
+    // The scoring threads' state; the gain's free-space fields are computed here, once, while
+    // the hull is being wrapped, and shared with the other threads.
     std::vector<Worker> workers(static_cast<std::size_t>(std::max(1, threads)));
-    if (!gain_model->isBaseline()) {
-      gain_model->prepare(grid, workers[0].scratch);
-      for (std::size_t k = 1; k < workers.size(); ++k) workers[k].scratch.shareOctantFields(workers[0].scratch);
-    }
+    gain_model->prepare(grid, workers[0].scratch);
+    for (std::size_t k = 1; k < workers.size(); ++k) workers[k].scratch.shareOctantFields(workers[0].scratch);
     d.timing.setup_s = wallSince(t0);
     try {
       const Wrapped wrapped = hull_job.valid() ? hull_job.get() : wrap();

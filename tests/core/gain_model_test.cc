@@ -182,10 +182,14 @@ VoxelGrid randomStateGrid(std::uint32_t seed, const Eigen::Vector3d& size_m, dou
 // voxel at its corner, growing towards the octant (voxels outside the grid are free).
 // With a no-return threshold, unknown voxels with at least that many no-return frames count as
 // free (docs/model.md 27).
-void checkOctantFields(const VoxelGrid& g, int no_return_frames) {
+// The baselines' band rules (docs/model.md 28) by their occupancy: unknown voxels at 0.5.
+void checkOctantFields(const VoxelGrid& g, int no_return_frames, PassRule rule = PassRule::FreeState) {
   GainScratch scratch;
-  const std::uint8_t* fields = scratch.octantDistance(g, no_return_frames);
+  const std::uint8_t* fields = scratch.octantDistance(g, rule, no_return_frames, 0.5);
   auto passable = [&](std::int64_t i) {
+    const double p = g.state(i) == VoxelState::Unknown ? 0.5 : 1.0 / (1.0 + std::exp(-g.logOddsArray()[i]));
+    if (rule == PassRule::BelowOccupiedBand) return p <= 0.8;
+    if (rule == PassRule::FreeBand) return p < 0.2;
     return g.state(i) == VoxelState::Free ||
            (no_return_frames > 0 && g.state(i) == VoxelState::Unknown && g.noReturnFrames(i) >= no_return_frames);
   };
@@ -240,6 +244,37 @@ TEST(GainScratch, OctantFieldsAreTheLargestFreeCubes) {
   const std::vector<std::uint8_t> off(scratch.octantDistance(g, 0), scratch.octantDistance(g, 0) + 8 * g.size());
   const std::vector<std::uint8_t> on(scratch.octantDistance(g, 2), scratch.octantDistance(g, 2) + 8 * g.size());
   EXPECT_NE(off, on);
+}
+
+// The baselines' rules: free-state voxels of both bands and occupied ones of both bands.
+TEST(GainScratch, BandFieldsAreTheLargestCubesOfTheirBand) {
+  VoxelGrid g = randomStateGrid(9, {4.5, 3.5, 3.0}, 0.7);
+  int unknown_band_free = 0, unknown_band_occupied = 0;
+  for (std::int64_t i = 0; i < g.size(); i += 3) {
+    if (g.state(i) == VoxelState::Free) {
+      g.setLogOdds(i, -0.4f);  // p = 0.40: free, in the unknown band
+      ++unknown_band_free;
+    } else if (g.state(i) == VoxelState::Occupied) {
+      g.setLogOdds(i, 0.85f);  // p = 0.70: occupied, in the unknown band
+      ++unknown_band_occupied;
+    }
+  }
+  ASSERT_GT(unknown_band_free, 20);
+  ASSERT_GT(unknown_band_occupied, 5);
+  checkOctantFields(g, 0, PassRule::FreeBand);
+  checkOctantFields(g, 0, PassRule::BelowOccupiedBand);
+  // A cached band field follows a change of occupancy that changes no state.
+  GainScratch scratch;
+  const std::vector<std::uint8_t> before(scratch.octantDistance(g, PassRule::FreeBand, 0, 0.5),
+                                         scratch.octantDistance(g, PassRule::FreeBand, 0, 0.5) + 8 * g.size());
+  const std::uint64_t state_revision = g.stateRevision();
+  for (std::int64_t i = 0; i < g.size(); i += 3)
+    if (g.state(i) == VoxelState::Free) g.setLogOdds(i, -2.0f);  // p = 0.12: into the free band
+  EXPECT_EQ(g.stateRevision(), state_revision);
+  const std::vector<std::uint8_t> after(scratch.octantDistance(g, PassRule::FreeBand, 0, 0.5),
+                                        scratch.octantDistance(g, PassRule::FreeBand, 0, 0.5) + 8 * g.size());
+  EXPECT_NE(before, after);
+  checkOctantFields(g, 0, PassRule::FreeBand);
 }
 
 // Scoring threads share one set of fields; a scratch that computes fields for another map makes
