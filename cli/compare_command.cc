@@ -27,6 +27,7 @@ Command addCompareCommand(CLI::App& app) {
     std::string methods = "expected_uncertainty,proximity_count,vasquez_gomez";
     int starts = 10;
     int jobs = 0;
+    bool quiet = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -39,6 +40,7 @@ Command addCompareCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   sub->add_option("--jobs", args->jobs, "Runs in parallel (default: all cores; each run scores on one thread)");
+  sub->add_flag("--quiet,-q", args->quiet, "No progress lines");
   sub->footer("Example: vantage compare --scene gz_house_1 --starts 10 --views 40 --out out/compare");
   return {sub, [args] {
             const io::Scene scene = io::loadScene(args->sim.scene, meshPlacement(args->sim.mesh));
@@ -99,7 +101,7 @@ Command addCompareCommand(CLI::App& app) {
             auto onView = [&](const mission::Progress&) {
               std::lock_guard<std::mutex> lock(mutex);
               ++views_done;
-              if (tty || views_done % 10 == 0)
+              if (!args->quiet && (tty || views_done % 10 == 0))
                 std::fprintf(stderr, "%scompare: %zu/%zu views, %zu/%zu runs done%s", tty ? "\r" : "",
                              views_done, views_total, done.load(), jobs.size(), tty ? "   " : "\n");
             };
@@ -114,8 +116,10 @@ Command addCompareCommand(CLI::App& app) {
                       runSimulation(configs[j], scene, dir, 1, false, "", onView, false);
                   results[job.method].runs[job.start] = std::move(o.result);
                   std::lock_guard<std::mutex> lock(mutex);
-                  std::fprintf(stderr, "%scompare: %zu/%zu runs done (%s, start %zu)\n", tty ? "\r" : "", ++done,
-                               jobs.size(), methods[job.method].c_str(), job.start + 1);
+                  ++done;
+                  if (!args->quiet)
+                    std::fprintf(stderr, "%scompare: %zu/%zu runs done (%s, start %zu)\n", tty ? "\r" : "", done.load(),
+                                 jobs.size(), methods[job.method].c_str(), job.start + 1);
                 } catch (...) {
                   std::lock_guard<std::mutex> lock(mutex);
                   if (!failure) failure = std::current_exception();

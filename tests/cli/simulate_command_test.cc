@@ -325,9 +325,11 @@ TEST(CompareCommand, FliesModelsSpeedUnlessTold) {
   };
   Outcome r = runVantage("compare " + small + " --out " + dir + "/a");
   ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("compare: 1/1 runs done"), std::string::npos) << r.out;  // progress
   EXPECT_EQ(speedIn(dir + "/a/runs/expected_uncertainty/start_1/run.yaml"), 1.0);
-  r = runVantage("compare " + small + " --cruise-speed 3 --out " + dir + "/b");
+  r = runVantage("compare " + small + " --cruise-speed 3 -q --out " + dir + "/b");
   ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("compare: 1/1 runs done"), std::string::npos) << r.out;  // --quiet
   EXPECT_EQ(speedIn(dir + "/b/runs/expected_uncertainty/start_1/run.yaml"), 3.0);
   r = runVantage("simulate --scene gz_house_1 --views 1 --size 32 --frame-rate 2 --candidates 20 --rays 16 -q --out " +
                  dir + "/s");
