@@ -811,8 +811,8 @@ struct Explorer::Impl {
       const bool reached = f.completed && (position_m - target).norm() < 1e-6;
       const double view_return_s = c.return_time_s;
       const Timeline::TimeHome own = [&](const Eigen::Vector3d& p) { return d.routes->returnFrom(p).time_s; };
-      timeline.fly(f.flown, reached ? Timeline::viaTheView(f.flown, view_return_s, mo, own) : own, reached,
-                   !has_takeoff_waypoint);
+      timeline.fly(f.flown, reached ? Timeline::viaTheView(f.flown, view_return_s, mo, own) : Timeline::eachOwn(own),
+                   reached, !has_takeoff_waypoint);
       has_takeoff_waypoint = true;
       t_s = timeline.timeS();
       if (!reached) continue;  // the view was not reached: decide again from here
@@ -905,7 +905,8 @@ struct Explorer::Impl {
       if (f.completed) {
         timeline.land(f.flown);
       } else {
-        timeline.fly(f.flown, [](const Eigen::Vector3d&) { return std::numeric_limits<double>::infinity(); },
+        timeline.fly(f.flown,
+                     Timeline::eachOwn([](const Eigen::Vector3d&) { return std::numeric_limits<double>::infinity(); }),
                      false, !has_takeoff_waypoint);
         status = MissionStatus::NoReturn;
         reason += "; on the way home new frames blocked the return and no other could be planned: " + f.reason;

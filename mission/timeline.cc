@@ -53,7 +53,7 @@ void Timeline::moveTo(const Eigen::Vector3d& p) {
   position_ = p;
 }
 
-void Timeline::fly(const geometry::Path& path, const TimeHome& time_home, bool view_at_end, bool takeoff) {
+void Timeline::fly(const geometry::Path& path, const LegTimeHome& time_home, bool view_at_end, bool takeoff) {
   const auto& pts = path.points_m;
   for (std::size_t i = 1; i < pts.size(); ++i) {
     moveTo(pts[i]);
@@ -64,22 +64,23 @@ void Timeline::fly(const geometry::Path& path, const TimeHome& time_home, bool v
       kind = WaypointKind::View;
       t_s_ += mission_.hover_per_view_s;
     }
-    add(kind, pts[i], time_home(pts[i]), last && view_at_end);
+    add(kind, pts[i], time_home(i, pts[i]), last && view_at_end);
   }
 }
 
-Timeline::TimeHome Timeline::viaTheView(const geometry::Path& path, double view_return_s, const MissionOptions& o,
-                                        TimeHome own) {
+Timeline::LegTimeHome Timeline::eachOwn(TimeHome own) {
+  return [own = std::move(own)](std::size_t, const Eigen::Vector3d& p) { return own(p); };
+}
+
+Timeline::LegTimeHome Timeline::viaTheView(const geometry::Path& path, double view_return_s, const MissionOptions& o,
+                                           TimeHome own) {
   const std::vector<Eigen::Vector3d>& pts = path.points_m;
   std::vector<double> on_s(pts.size(), 0.0);  // on_s[i]: from pts[i] to the view, then home
   if (!pts.empty()) on_s.back() = view_return_s;
   for (std::size_t i = pts.size(); i-- > 1;) on_s[i - 1] = on_s[i] + o.legTimeS(pts[i - 1], pts[i]);
-  return [pts, on_s, own = std::move(own)](const Eigen::Vector3d& p) {
-    for (std::size_t i = pts.size(); i-- > 0;) {
-      if (pts[i] != p) continue;
-      return i + 1 == pts.size() ? on_s[i] : std::min(own(p), on_s[i]);
-    }
-    return own(p);
+  return [on_s, own = std::move(own)](std::size_t i, const Eigen::Vector3d& p) {
+    if (i >= on_s.size()) return own(p);
+    return i + 1 == on_s.size() ? on_s[i] : std::min(own(p), on_s[i]);
   };
 }
 

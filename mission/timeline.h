@@ -25,19 +25,25 @@ class Timeline {
   // Moves the clock to a vehicle already in flight (`next`'s state): a transit waypoint at `p`.
   void startInFlight(const Eigen::Vector3d& p, double t_s, double time_home_s);
 
-  // Seconds home from a point of a leg (a planned return; +infinity when none).
+  // Seconds home from a point (a planned return; +infinity when none).
   using TimeHome = std::function<double(const Eigen::Vector3d&)>;
+  // Seconds home from the i-th point p of a leg being flown (p = path.points_m[i], i >= 1).
+  using LegTimeHome = std::function<double(std::size_t i, const Eigen::Vector3d& p)>;
+  // Every point of a leg: its own return.
+  static LegTimeHome eachOwn(TimeHome own);
   // The time home of the points of `path`, a leg that reaches its view (the last point, whose
   // return takes view_return_s): a point's own return (`own`), or flying on along the leg to the
   // view and home from there, whichever is shorter. Both are planned and clear; the second keeps
   // every point of the leg within the view's return guarantee, which its own return, level to
-  // above home and then down, need not be (docs/model.md 26). Points not on `path`: `own`.
-  static TimeHome viaTheView(const geometry::Path& path, double view_return_s, const MissionOptions& o,
-                             TimeHome own);
+  // above home and then down, need not be (docs/model.md 26). Points are told apart by their
+  // index on the leg, so a leg that passes a point twice gets each pass's own time; an index
+  // beyond `path`: `own`.
+  static LegTimeHome viaTheView(const geometry::Path& path, double view_return_s, const MissionOptions& o,
+                                TimeHome own);
   // Appends `path` (first point = the current position): its interior points become transits
   // (the first one the take-off when `takeoff`), its end a view (camera trigger, then the hover)
   // when `view_at_end`, else a transit.
-  void fly(const geometry::Path& path, const TimeHome& time_home, bool view_at_end, bool takeoff = false);
+  void fly(const geometry::Path& path, const LegTimeHome& time_home, bool view_at_end, bool takeoff = false);
   // Appends an explicit vertical take-off to `p` (the climb from the start).
   void takeoffTo(const Eigen::Vector3d& p);
   // Appends the return leg (first point = the current position, last = home on the ground):

@@ -327,8 +327,7 @@ TEST(Photogrammetry, TimelinePlansCarryTheAxisAndTheHover) {
   timeline.takeoffTo({0, -23, 10});  // 10 m up at 2 m/s: 5 s
   geometry::Path leg;
   leg.points_m = {{0, -23, 10}, {10, -23, 10}};  // arrive at 10 s, hover until 13 s
-  timeline.fly(
-      leg, [](const Eigen::Vector3d&) { return 0.0; }, true);
+  timeline.fly(leg, mission::Timeline::eachOwn([](const Eigen::Vector3d&) { return 0.0; }), true);
   geometry::Path back;
   back.points_m = {{10, -23, 10}, {10, -23, 0}};  // 10 m down at 1 m/s: land at 23 s
   timeline.land(back);
