@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 #include "core/gain_policies.h"
 #include "core/gain_walk.h"
