@@ -8,7 +8,6 @@
 #include <limits>
 #include <ostream>
 
-#include "core/octomap_convert.h"
 #include "io/atomic_file.h"
 #include "io/config_io.h"
 #include "io/export_all.h"
@@ -89,12 +88,7 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
                          out.min_clearance_to_mesh_m, dir);
   if (const std::string warning = io::saveMap(explorer.map(), dir + "/map"); !warning.empty())
     throw InputError(warning);  // the output set must be whole
-  {
-    const auto tree = toOcTree(explorer.map());
-    const std::string bt = dir + "/map.bt", tmp = bt + ".tmp";
-    if (!tree->writeBinary(tmp) || std::rename(tmp.c_str(), bt.c_str()) != 0)
-      throw InputError(bt + ": cannot write");
-  }
+  io::writeOctreeBinary(explorer.map(), dir + "/map.bt");
   io::exportAll(out.result.plan, dir + "/mission", io::Firmware::Px4);
   io::savePlan(out.result.plan, dir + "/mission");  // for export --plan and the report
   io::writeFileAtomic(dir + "/candidates.csv",

@@ -138,6 +138,23 @@ std::string mapStem(const std::string& path) {
 
 std::string previousMapStem(const std::string& path) { return mapStem(path) + ".prev"; }
 
+void writeOctreeBinary(const VoxelGrid& grid, const std::string& bt_path) {
+  const std::unique_ptr<octomap::OcTree> tree = toOcTree(grid);
+  tree->toMaxLikelihood();  // what OcTree::writeBinary does first
+  tree->prune();
+  // The header of AbstractOccupancyOcTree::writeBinaryConst, which would then print " done." on
+  // stderr (OCTOMAP_DEBUG: Debian builds OctoMap without NDEBUG).
+  std::ostringstream s;
+  s << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+    << "id " << tree->getTreeType() << "\n"
+    << "size " << tree->size() << "\n"
+    << "res " << tree->getResolution() << "\n"
+    << "data\n";
+  tree->writeBinaryData(s);
+  if (!s) throw InputError(bt_path + ": cannot encode the octree");
+  writeFileAtomic(bt_path, s.str());
+}
+
 bool mapFileExists(const std::string& path) {
   const std::string stem = mapStem(path);
   return ::access((stem + ".vmap").c_str(), F_OK) == 0 || ::access((stem + ".ot").c_str(), F_OK) == 0;

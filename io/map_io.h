@@ -37,6 +37,12 @@ std::string saveMap(const VoxelGrid& grid, const std::string& path);
 // <stem>.prev.vmap exists the message says so.
 VoxelGrid loadMap(const std::string& path);
 
+// The map's occupancy as an OctoMap binary tree file (`.bt`: maximum likelihood, pruned, as
+// OcTree::writeBinary writes it), for octovis; written to a temporary name and renamed.
+// InputError naming the file when it cannot be written. (OcTree::writeBinary itself prints a
+// debug line on stderr in Debian's build, and the library never prints.)
+void writeOctreeBinary(const VoxelGrid& grid, const std::string& bt_path);
+
 // True when <stem>.vmap exists (or, for a version 1 map, <stem>.ot).
 bool mapFileExists(const std::string& path);
 

@@ -330,11 +330,16 @@ TEST(CompareCommand, FliesModelsSpeedUnlessTold) {
   r = runVantage("compare " + small + " --cruise-speed 3 -q --out " + dir + "/b");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(r.out.find("compare: 1/1 runs done"), std::string::npos) << r.out;  // --quiet
+  EXPECT_EQ(r.out.find(" done."), std::string::npos) << r.out;
   EXPECT_EQ(speedIn(dir + "/b/runs/expected_uncertainty/start_1/run.yaml"), 3.0);
   r = runVantage("simulate --scene gz_house_1 --views 1 --size 32 --frame-rate 2 --candidates 20 --rays 16 -q --out " +
                  dir + "/s");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(speedIn(dir + "/s/run.yaml"), 5.0);
+  // --quiet: nothing but the result lines, no library's debug line either (OctoMap's writeBinary
+  // printed " done." on stderr).
+  EXPECT_EQ(r.out.find("done"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.rfind("status: ", 0), 0u) << r.out;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <octomap/OcTree.h>
 
 #include "core/error.h"
+#include "core/octomap_convert.h"
 #include "core/synthetic.h"
 #include "input_error_test.h"
 #include "temp_dir_test.h"
@@ -204,6 +205,23 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   EXPECT_EQ(slurp(stem + ".vmap")[8], 4);
   EXPECT_TRUE(loadMap(stem) == c);
   EXPECT_EQ(loadMap(stem).alignment(), GridAlignment::BoxCorner);
+}
+
+// The .bt for octovis: byte for byte what OcTree::writeBinary writes (which also prints a debug
+// line on stderr: the library must not), and it reads back as the same tree.
+TEST_F(MapIoTest, TheBinaryTreeIsWhatOctoMapWrites) {
+  const std::string ours = (dir_ / "ours.bt").string(), theirs = (dir_ / "theirs.bt").string();
+  writeOctreeBinary(state(), ours);
+  const std::unique_ptr<octomap::OcTree> tree = toOcTree(state());
+  ASSERT_TRUE(tree->writeBinary(theirs));
+  ASSERT_GT(slurp(theirs).size(), 1000u);
+  EXPECT_EQ(slurp(ours), slurp(theirs));
+  octomap::OcTree back(0.1);
+  ASSERT_TRUE(back.readBinary(ours));
+  EXPECT_EQ(back.size(), tree->size());
+  EXPECT_EQ(back.getResolution(), tree->getResolution());
+  EXPECT_TRUE(fs::exists(ours));
+  EXPECT_FALSE(fs::exists(ours + ".tmp." + std::to_string(::getpid())));
 }
 
 TEST_F(MapIoTest, ReadsAVersion1Map) {
