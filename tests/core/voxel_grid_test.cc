@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +18,32 @@ std::string errorOf(const Box& box, const MapOptions& m) {
     return e.what();
   }
   return "";
+}
+
+// The caches' keys (GainScratch): the state revision moves with states and no-return counts, the
+// occupancy revision with every log-odds change; writing the same value moves neither; a copy
+// is another grid.
+TEST(VoxelGrid, RevisionsFollowWhatChanged) {
+  Box b;
+  b.max_m = Eigen::Vector3d(2, 2, 2);
+  VoxelGrid g(b, MapOptions{});
+  auto revisions = [&] { return std::make_pair(g.stateRevision(), g.occupancyRevision()); };
+  auto r = revisions();
+  g.setLogOdds(0, -0.4f);  // unknown -> free
+  EXPECT_GT(g.stateRevision(), r.first);
+  EXPECT_GT(g.occupancyRevision(), r.second);
+  r = revisions();
+  g.setLogOdds(0, -2.0f);  // free -> free, another occupancy
+  EXPECT_EQ(g.stateRevision(), r.first);
+  EXPECT_GT(g.occupancyRevision(), r.second);
+  r = revisions();
+  g.setLogOdds(0, -2.0f);  // the same value
+  EXPECT_EQ(revisions(), r);
+  g.addNoReturnFrame(1);  // a count: the state revision only
+  EXPECT_GT(g.stateRevision(), r.first);
+  EXPECT_EQ(g.occupancyRevision(), r.second);
+  const VoxelGrid copy = g;
+  EXPECT_NE(copy.instanceId(), g.instanceId());
 }
 
 TEST(VoxelGrid, ABoxThatWouldNotFitInMemoryIsRefusedBeforeAllocation) {
