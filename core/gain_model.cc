@@ -36,16 +36,9 @@ const std::uint8_t* GainScratch::octantDistance(const VoxelGrid& g, PassRule rul
   const float* lo = g.logOddsArray().data();
   // The passable voxels are the same for every octant, so found once.
   std::vector<std::uint8_t> passable(static_cast<std::size_t>(n)), others(static_cast<std::size_t>(nx));
-  if (rule == PassRule::FreeState) {  // the paper's gain: no occupancy to compute
-    constexpr auto kFree = static_cast<std::uint8_t>(VoxelState::Free);
-    constexpr auto kUnknown = static_cast<std::uint8_t>(VoxelState::Unknown);
-    for (std::int64_t i = 0; i < n; ++i)
-      passable[i] = (st[i] == kFree) | ((st[i] == kUnknown) & detail::expectedEmpty(nr[i], no_return_frames));
-  } else {
-    for (std::int64_t i = 0; i < n; ++i)
-      passable[i] = detail::passableVoxel(rule, static_cast<VoxelState>(st[i]), lo[i], nr[i], no_return_frames,
-                                          unknown_occupancy);
-  }
+  for (std::int64_t i = 0; i < n; ++i)
+    passable[i] = detail::passableVoxel(rule, static_cast<VoxelState>(st[i]), lo[i], nr[i], no_return_frames,
+                                        unknown_occupancy);
   for (int o = 0; o < 8; ++o) {
     const int sx = (o & 1) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 4) ? -1 : 1;
     std::uint8_t* e = octant_distance->data() + o * n;
