@@ -120,33 +120,41 @@ geometry::Path withoutDescent(geometry::Path path) {
   return path;
 }
 
-// Poses every `spacing_m` along `path` and at its end, yaw towards the axis, fixed pitch.
-void predictedViews(const geometry::Path& path, double spacing_m, const Eigen::Vector2d& axis_xy,
-                    double pitch_rad, std::vector<Pose>& out) {
-  out.clear();
+// Calls fn(point) every `spacing_m` along `path` (not at its start: the current position was
+// seen already) and at its end.
+template <class Fn>
+void forEachPredictedPoint(const geometry::Path& path, double spacing_m, Fn&& fn) {
   const auto& p = path.points_m;
   if (p.empty()) return;
-  auto poseAt = [&](const Eigen::Vector3d& x) {
-    Pose pose;
-    pose.position_m = x;
-    pose.yaw_rad = yawTowardsAxis(x, axis_xy);
-    pose.pitch_rad = pitch_rad;
-    return pose;
-  };
-  double next_m = spacing_m;  // the current position was seen already
+  double next_m = spacing_m;
   double travelled_m = 0;
   for (std::size_t i = 1; i < p.size(); ++i) {
     const Eigen::Vector3d leg = p[i] - p[i - 1];
     const double len = leg.norm();
     while (len > 0 && next_m < travelled_m + len - 1e-9) {
-      out.push_back(poseAt(p[i - 1] + leg * ((next_m - travelled_m) / len)));
+      fn(Eigen::Vector3d(p[i - 1] + leg * ((next_m - travelled_m) / len)));
       next_m += spacing_m;
     }
     travelled_m += len;
   }
-  out.push_back(poseAt(p.back()));
+  fn(p.back());
 }
 
+// Poses every `spacing_m` along `path` and at its end, yaw towards the axis, fixed pitch.
+void predictedViews(const geometry::Path& path, double spacing_m, const Eigen::Vector2d& axis_xy,
+                    double pitch_rad, std::vector<Pose>& out) {
+  out.clear();
+  forEachPredictedPoint(path, spacing_m, [&](const Eigen::Vector3d& x) {
+    out.push_back(Pose{x, yawTowardsAxis(x, axis_xy), pitch_rad});
+  });
+}
+
+// How many poses predictedViews gives.
+int predictedViewCount(const geometry::Path& path, double spacing_m) {
+  int n = 0;
+  forEachPredictedPoint(path, spacing_m, [&](const Eigen::Vector3d&) { ++n; });
+  return n;
+}
 
 // Voxels of the box near `path` (cube within clearance + half a voxel of a point sampled every
 // half voxel) that are free now: a new frame that turns one of them non-free may block the path.
@@ -386,8 +394,7 @@ struct Explorer::Impl {
       c.out_of_time = true;
       return;
     }
-    predictedViews(c.path, config.gain.frame_spacing_m, axis_xy, pitch_rad, w.views);
-    c.frames = static_cast<int>(w.views.size());
+    c.frames = predictedViewCount(c.path, config.gain.frame_spacing_m);
     CostInputs in;
     in.path_length_m = c.path_length_m;
     in.max_turn_rad = c.max_turn_rad;
