@@ -40,6 +40,51 @@ std::int64_t exploredVoxels(const VoxelGrid& grid) {
       std::count_if(st.begin(), st.end(), [](std::uint8_t s) { return s != 0; }));
 }
 
+std::vector<std::int64_t> enclosedVoxels(const VoxelGrid& grid, const std::vector<std::int64_t>& surface_voxels) {
+  const std::int64_t n = grid.size();
+  // Bit d of sides[i]: a surface voxel lies along axis direction d of voxel i (+x, -x, +y, -y,
+  // +z, -z), found by one sweep per direction that carries "met one" along each line.
+  std::vector<std::uint8_t> surface(static_cast<std::size_t>(n), 0), sides(static_cast<std::size_t>(n), 0);
+  for (std::int64_t i : surface_voxels) {
+    if (i < 0 || i >= n)
+      throw InputError("surface voxel index " + std::to_string(i) + " is outside the grid of " + std::to_string(n) +
+                       " voxels");
+    surface[static_cast<std::size_t>(i)] = 1;
+  }
+  const int dims[3] = {grid.nx(), grid.ny(), grid.nz()};
+  const std::int64_t stride[3] = {1, dims[0], static_cast<std::int64_t>(dims[0]) * dims[1]};
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (int kb = 0; kb < dims[b]; ++kb)
+      for (int kc = 0; kc < dims[c]; ++kc) {
+        const std::int64_t base = kb * stride[b] + kc * stride[c];
+        // Direction -a (bit 2a + 1): walking up the line, what lies below; -z starts on the ground.
+        bool met = a == 2;
+        for (int k = 0; k < dims[a]; ++k) {
+          const std::size_t i = static_cast<std::size_t>(base + k * stride[a]);
+          if (met) sides[i] |= static_cast<std::uint8_t>(1u << (2 * a + 1));
+          met = met || surface[i];
+        }
+        met = false;  // direction +a (bit 2a): walking down the line
+        for (int k = dims[a] - 1; k >= 0; --k) {
+          const std::size_t i = static_cast<std::size_t>(base + k * stride[a]);
+          if (met) sides[i] |= static_cast<std::uint8_t>(1u << (2 * a));
+          met = met || surface[i];
+        }
+      }
+  }
+  std::vector<std::int64_t> out;
+  for (std::int64_t i = 0; i < n; ++i)
+    if (!surface[static_cast<std::size_t>(i)] && sides[static_cast<std::size_t>(i)] == 0x3F) out.push_back(i);
+  return out;
+}
+
+double uncertaintyShare(const VoxelGrid& grid, const std::vector<std::int64_t>& voxels) {
+  double sum = 0;
+  for (std::int64_t i : voxels) sum += voxelUncertainty(grid, i);
+  return sum / (static_cast<double>(grid.size()) * grid.options().sigma_max_sq_m2);
+}
+
 SurfaceCoverage surfaceCoverage(const VoxelGrid& grid, const std::vector<std::int64_t>& truth_voxels,
                                 double good_sigma_m) {
   SurfaceCoverage c;

@@ -17,7 +17,8 @@
 namespace vantage::io {
 
 const char* const kMetricsCsvHeader =
-    "view,mission_time_s,decision_wall_s,decision_cpu_s,path_length_m,global_uncertainty,explored_voxels,"
+    "view,mission_time_s,decision_wall_s,decision_cpu_s,path_length_m,global_uncertainty,global_uncertainty_outside,"
+    "explored_voxels,"
     "surface_observed_frac,surface_good_frac,surface_observed_all_frac,direction_change_deg,gain,cost,utility,"
     "t_critical_s,"
     "return_time_s,margin_s,x_m,y_m,z_m,yaw_deg,pitch_deg,candidates_sampled,candidates_reachable,"
@@ -102,6 +103,7 @@ ordered_json viewJson(const ViewRecord& v) {
   o["decision_cpu_s"] = jnum(v.decision_cpu_s);
   o["path_length_m"] = jnum(v.path_length_m);
   o["global_uncertainty"] = jnum(v.global_uncertainty);
+  o["global_uncertainty_outside"] = jnum(v.global_uncertainty_outside);
   o["explored_voxels"] = v.explored_voxels;
   o["surface_observed_frac"] = jnum(v.surface_observed_frac);
   o["surface_good_frac"] = jnum(v.surface_good_frac);
@@ -306,7 +308,7 @@ std::string metricsCsv(const MissionResult& result) {
   for (const ViewRecord& v : result.views) {
     out += std::to_string(v.view) + "," + fixed(v.mission_time_s, 4) + "," + fixed(v.decision_wall_s, 6) + "," +
            fixed(v.decision_cpu_s, 6) + "," + g(v.path_length_m) + "," + g(v.global_uncertainty) + "," +
-           std::to_string(v.explored_voxels) + "," + g(v.surface_observed_frac) + "," + g(v.surface_good_frac) +
+           g(v.global_uncertainty_outside) + "," + std::to_string(v.explored_voxels) + "," + g(v.surface_observed_frac) + "," + g(v.surface_good_frac) +
            "," + g(v.surface_observed_all_frac) + "," + g(v.direction_change_deg) + "," + g(v.gain) + "," + g(v.cost) + "," + g(v.utility) + "," +
            fixed(v.t_critical_s, 4) + "," + fixed(v.return_time_s, 4) + "," + fixed(v.margin_s, 4) + "," +
            g(v.pose.position_m.x()) + "," + g(v.pose.position_m.y()) + "," + g(v.pose.position_m.z()) + "," +
@@ -357,6 +359,7 @@ void writeMissionReport(const MissionResult& result, const std::string& status_n
   s["leg_replans"] = result.leg_replans;
   s["return_replans"] = result.return_replans;
   s["final_global_uncertainty"] = last ? jnum(last->global_uncertainty) : ordered_json(nullptr);
+  s["final_global_uncertainty_outside"] = last ? jnum(last->global_uncertainty_outside) : ordered_json(nullptr);
   s["final_explored_voxels"] = last ? ordered_json(last->explored_voxels) : ordered_json(nullptr);
   s["final_surface_observed_frac"] = last ? jnum(last->surface_observed_frac) : ordered_json(nullptr);
   s["final_surface_good_frac"] = last ? jnum(last->surface_good_frac) : ordered_json(nullptr);
@@ -528,22 +531,26 @@ void writeComparisonReport(const std::vector<MethodRuns>& methods, const std::st
   std::string text =
       "# Comparison of exploration methods\n\n"
       "Decision time: wall time to choose one viewpoint, mean and sample std over every decision of every run. "
-      "Final values: the last viewpoint of each run, averaged over the runs. Direction changes: all runs pooled.\n\n"
+      "Final values: the last viewpoint of each run, averaged over the runs; \"outside the building\": the global "
+      "uncertainty without the share of the voxels the ground-truth surface encloses (metrics.csv's "
+      "global_uncertainty_outside). Direction changes: all runs pooled.\n\n"
       "| method | runs | decision time mean [s] | decision time std [s] | final global uncertainty (mean) | "
-      "explored voxels (mean) | path length (mean) [m] | direction changes < 100 deg |\n"
-      "|---|---|---|---|---|---|---|---|\n";
+      "of it outside the building | explored voxels (mean) | path length (mean) [m] | direction changes < 100 deg |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t m = 0; m < methods.size(); ++m) {
-    std::vector<double> wall, fu, fe, fp;
+    std::vector<double> wall, fu, fo, fe, fp;
     for (const MissionResult& r : methods[m].runs) {
       for (const ViewRecord& v : r.views) wall.push_back(v.decision_wall_s);
       if (r.views.empty()) continue;
       fu.push_back(r.views.back().global_uncertainty);
+      fo.push_back(r.views.back().global_uncertainty_outside);
       fe.push_back(static_cast<double>(r.views.back().explored_voxels));
       fp.push_back(r.views.back().path_length_m);
     }
     const double share = shareBelow(turns[m], kTurnShareLimitDeg);
     text += "| " + methods[m].method + " | " + std::to_string(methods[m].runs.size()) + " | " + md(mean(wall), 4) +
-            " | " + md(sampleStd(wall), 4) + " | " + md(mean(fu), 5) + " | " + md(mean(fe), 0) + " | " +
+            " | " + md(sampleStd(wall), 4) + " | " + md(mean(fu), 5) + " | " + md(mean(fo), 5) + " | " +
+            md(mean(fe), 0) + " | " +
             md(mean(fp), 1) + " | " + (std::isfinite(share) ? md(100.0 * share, 0) + " %" : "n/a") + " |\n";
   }
   text +=

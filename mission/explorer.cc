@@ -190,6 +190,7 @@ struct Explorer::Impl {
   Config config;
   SensorSource* sensor;  // null for replanning
   SurfaceTruth truth;
+  std::vector<std::int64_t> enclosed;  // the voxels truth.all encloses (enclosedVoxels)
   int threads;
   VoxelGrid grid;
   MapUpdater updater;
@@ -226,6 +227,7 @@ struct Explorer::Impl {
     pitch_rad = degToRad(c.camera.mount_pitch_deg);
     home_m = c.mission.start_m;
     position_m = home_m;
+    if (!truth.all.empty()) enclosed = enclosedVoxels(grid, truth.all);
   }
 
   double clearance() const { return config.candidates.clearance_m; }
@@ -835,6 +837,7 @@ struct Explorer::Impl {
       v.global_uncertainty = globalUncertainty(grid);
       v.explored_voxels = exploredVoxels(grid);
       const double nan = std::numeric_limits<double>::quiet_NaN();
+      v.global_uncertainty_outside = truth.all.empty() ? nan : v.global_uncertainty - uncertaintyShare(grid, enclosed);
       v.surface_observed_frac = v.surface_good_frac = v.surface_observed_all_frac = nan;
       if (!truth.visible.empty()) {
         const SurfaceCoverage cov = surfaceCoverage(grid, truth.visible);

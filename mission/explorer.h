@@ -73,6 +73,10 @@ struct ViewRecord {
   double path_length_m = 0;          // total distance flown on arrival
   double leg_length_m = 0;           // length of the path to this view
   double global_uncertainty = 0;     // Eq. (19), after the flight to this view
+  // Eq. (19) without the share of the voxels SurfaceTruth::all encloses (enclosedVoxels: the
+  // building's inside): what is left outside the building, over the same N. NaN without a ground
+  // truth.
+  double global_uncertainty_outside = 0;
   std::int64_t explored_voxels = 0;
   // Shares of the visible ground-truth surface (SurfaceTruth::visible) that the map holds occupied,
   // and occupied with sigma_v <= 0.1 m; of every surface voxel (SurfaceTruth::all). NaN without

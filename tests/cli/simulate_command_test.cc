@@ -47,7 +47,8 @@ TEST(SimulateCommand, WritesEveryOutputWithTheDocumentedColumns) {
   const std::vector<std::string> required = {
       "view", "mission_time_s", "decision_wall_s", "decision_cpu_s", "path_length_m",
       "global_uncertainty", "explored_voxels", "surface_observed_frac", "surface_good_frac",
-      "direction_change_deg", "gain", "cost", "utility", "t_critical_s", "return_time_s", "margin_s"};
+      "direction_change_deg", "gain", "cost", "utility", "t_critical_s", "return_time_s", "margin_s",
+      "global_uncertainty_outside"};
   std::vector<int> col;
   for (const auto& name : required) {
     int c = -1;
@@ -63,6 +64,12 @@ TEST(SimulateCommand, WritesEveryOutputWithTheDocumentedColumns) {
     EXPECT_GE(num(m[i][col[6]]), num(m[i - 1][col[6]]));
     EXPECT_LE(num(m[i][col[5]]), num(m[i - 1][col[5]]) + 0.01);
     EXPECT_GE(num(m[i][col[4]]), num(m[i - 1][col[4]]));  // path length accumulates
+  }
+  // The house's inside (the voxels its surface encloses, some 16 % of the box) stays mostly
+  // unknown after 3 views from outside: the uncertainty outside it is well below the whole.
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    EXPECT_GT(num(m[i][col[16]]), 0.0);
+    EXPECT_LT(num(m[i][col[16]]), num(m[i][col[5]]) - 0.05);
   }
   EXPECT_LT(num(m.back()[col[5]]), 1.0);
   EXPECT_GT(num(m.back()[col[7]]), 0.05);  // some of the house's surface was observed

@@ -33,6 +33,44 @@ TEST(Metrics, GlobalUncertaintyAndExploredByHand) {
   EXPECT_THROW(surfaceCoverage(g, {8}), InputError);
 }
 
+// A hollow building of surface voxels in a 10 x 10 x 10 grid: walls at x = 2 and 7 and y = 2
+// and 7 for z 0..5, a roof at z = 5, no floor (the ground closes it). Its inside is the
+// 4 x 4 x 5 voxels x, y 3..6, z 0..4; a window in a wall opens the axis line behind it.
+TEST(Metrics, TheSurfaceEnclosesTheBuildingsInsideOnly) {
+  Box b;
+  b.min_m = Eigen::Vector3d::Zero();
+  b.max_m = Eigen::Vector3d::Constant(5.0);
+  VoxelGrid g(b, MapOptions{});
+  ASSERT_EQ(g.size(), 1000);
+  auto building = [&](bool roof, bool window) {
+    std::vector<std::int64_t> s;
+    for (int z = 0; z <= 5; ++z)
+      for (int y = 2; y <= 7; ++y)
+        for (int x = 2; x <= 7; ++x) {
+          const bool wall = z < 5 && (x == 2 || x == 7 || y == 2 || y == 7);
+          if (window && x == 2 && y == 4 && z == 2) continue;
+          if (wall || (roof && z == 5)) s.push_back(g.index(x, y, z));
+        }
+    return s;
+  };
+  const auto inside = enclosedVoxels(g, building(true, false));
+  ASSERT_EQ(inside.size(), 80u);
+  for (std::int64_t i : inside) {
+    const Eigen::Vector3i k = g.key(i);
+    EXPECT_TRUE(k.x() >= 3 && k.x() <= 6 && k.y() >= 3 && k.y() <= 6 && k.z() <= 4) << k.transpose();
+  }
+  // The window (2, 4, 2): the four voxels x = 3..6 on its line see out.
+  EXPECT_EQ(enclosedVoxels(g, building(true, true)).size(), 76u);
+  // Without the roof it is a courtyard, open to the sky.
+  EXPECT_TRUE(enclosedVoxels(g, building(false, false)).empty());
+  // Shares of Eq. (19): every voxel unknown, the inside holds 80 of 1000.
+  EXPECT_DOUBLE_EQ(uncertaintyShare(g, inside), 0.08);
+  g.setLogOdds(inside.front(), logit(0.4));  // one of them free
+  EXPECT_DOUBLE_EQ(uncertaintyShare(g, inside), 0.079);
+  EXPECT_DOUBLE_EQ(globalUncertainty(g) - uncertaintyShare(g, inside), 0.92);
+  EXPECT_THROW(enclosedVoxels(g, {1000}), InputError);
+}
+
 TEST(Synthetic, DepthOfGroundBelowAndBenchmarkStateIsHalfExplored) {
   SyntheticScene scene;  // ground only
   CameraOptions c;

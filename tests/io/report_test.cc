@@ -75,6 +75,7 @@ ViewRecord record(int view, double u, std::int64_t explored, double path_m, doub
   v.decision_cpu_s = 2 * wall_s;
   v.path_length_m = path_m;
   v.global_uncertainty = u;
+  v.global_uncertainty_outside = 0.25 * u;
   v.explored_voxels = explored;
   v.surface_observed_frac = kNaN;
   v.surface_good_frac = 0.125 * view;
@@ -236,17 +237,18 @@ TEST(MissionReport, MetricsCsvHeaderIsExactAndRowsParseBack) {
   const std::vector<std::string> l = lines(metricsCsv(r));
   ASSERT_EQ(l.size(), 4u);
   EXPECT_EQ(l[0],
-            "view,mission_time_s,decision_wall_s,decision_cpu_s,path_length_m,global_uncertainty,explored_voxels,"
+            "view,mission_time_s,decision_wall_s,decision_cpu_s,path_length_m,global_uncertainty,"
+            "global_uncertainty_outside,explored_voxels,"
             "surface_observed_frac,surface_good_frac,surface_observed_all_frac,direction_change_deg,gain,cost,utility,"
             "t_critical_s,"
             "return_time_s,margin_s,x_m,y_m,z_m,yaw_deg,pitch_deg,candidates_sampled,candidates_reachable,"
             "predicted_frames,time_cost_active");
   const std::vector<std::string> header = split(l[0], ',');
-  ASSERT_EQ(header.size(), 26u);
+  ASSERT_EQ(header.size(), 27u);
   for (int k = 0; k < 3; ++k) {
     const ViewRecord& v = r.views[k];
     const std::vector<std::string> f = split(l[k + 1], ',');
-    ASSERT_EQ(f.size(), 26u) << l[k + 1];
+    ASSERT_EQ(f.size(), 27u) << l[k + 1];
     auto col = [&](const std::string& name) -> const std::string& {
       return f[std::find(header.begin(), header.end(), name) - header.begin()];
     };
@@ -256,6 +258,7 @@ TEST(MissionReport, MetricsCsvHeaderIsExactAndRowsParseBack) {
     EXPECT_NEAR(std::stod(col("decision_cpu_s")), v.decision_cpu_s, 1e-6);
     EXPECT_DOUBLE_EQ(std::stod(col("path_length_m")), v.path_length_m);
     EXPECT_DOUBLE_EQ(std::stod(col("global_uncertainty")), v.global_uncertainty);
+    EXPECT_DOUBLE_EQ(std::stod(col("global_uncertainty_outside")), v.global_uncertainty_outside);
     EXPECT_EQ(std::stoll(col("explored_voxels")), v.explored_voxels);
     EXPECT_EQ(col("surface_observed_frac"), "");  // NaN
     EXPECT_DOUBLE_EQ(std::stod(col("surface_good_frac")), v.surface_good_frac);
@@ -298,6 +301,7 @@ TEST(MissionReport, WritesEveryFileWithTheDocumentedContent) {
   EXPECT_DOUBLE_EQ(s["landing_time_s"].get<double>(), 80.25);
   EXPECT_DOUBLE_EQ(s["t_critical_s"].get<double>(), 480.0);
   EXPECT_DOUBLE_EQ(s["final_global_uncertainty"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(s["final_global_uncertainty_outside"].get<double>(), 0.1875);
   EXPECT_EQ(s["final_explored_voxels"], 180);
   EXPECT_TRUE(s["final_surface_observed_frac"].is_null());
   EXPECT_DOUBLE_EQ(s["final_surface_good_frac"].get<double>(), 0.375);
@@ -418,12 +422,14 @@ TEST(ComparisonReport, WritesTablesFiguresAndSummary) {
 
   const std::string md = readFile(dir.file("summary.md"));
   // Walls 0.5, 1.0, 1.5: mean 1, sample std 0.5; final u 0.8 and 0.7, explored 220 and 110,
-  // path 40 and 10 m; direction changes 50, 150, 50: two thirds below 100 deg.
-  EXPECT_NE(md.find("| expected_uncertainty | 2 | 1.0000 | 0.5000 | 0.75000 | 165 | 25.0 | 67 % |"),
+  // outside the building a quarter of u (0.2 and 0.175); path 40 and 10 m; direction changes 50,
+  // 150, 50: two thirds below 100 deg.
+  EXPECT_NE(md.find("| expected_uncertainty | 2 | 1.0000 | 0.5000 | 0.75000 | 0.18750 | 165 | 25.0 | 67 % |"),
             std::string::npos)
       << md;
   // One run: walls 2, 2, 2 (std 0); direction changes 50, 150, 150.
-  EXPECT_NE(md.find("| proximity_count | 1 | 2.0000 | 0.0000 | 0.85000 | 330 | 90.0 | 33 % |"), std::string::npos)
+  EXPECT_NE(md.find("| proximity_count | 1 | 2.0000 | 0.0000 | 0.85000 | 0.21250 | 330 | 90.0 | 33 % |"),
+            std::string::npos)
       << md;
   EXPECT_NE(md.find("1.31 +/- 0.41 s"), std::string::npos);
   EXPECT_NE(md.find("80 %"), std::string::npos);
