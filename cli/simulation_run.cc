@@ -129,10 +129,12 @@ void printSummary(const SimulationOutcome& o, std::ostream& out) {
     std::vector<double> d;
     for (const auto& x : r.views) d.push_back(x.decision_wall_s);
     std::snprintf(line, sizeof line,
-                  "global uncertainty: %.4f (outside the building: %.4f)   explored voxels: %lld\nvisible surface observed: %.1f %%  "
+                  "global uncertainty: %.4f (outside the building: %.4f)   explored voxels: %lld\n"
+                  "visible surface observed: %.1f %%  "
                   "(sigma <= 0.1 m: %.1f %%)   all surface observed: %.1f %%\ndecision time: median %.3f s   "
                   "min clearance to the mesh: %.2f m\n",
-                  v.global_uncertainty, v.global_uncertainty_outside, static_cast<long long>(v.explored_voxels),
+                  v.global_uncertainty, v.global_uncertainty_outside,
+                  static_cast<long long>(v.explored_voxels),
                   100.0 * v.surface_observed_frac, 100.0 * v.surface_good_frac,
                   100.0 * v.surface_observed_all_frac, io::percentile(d, 50.0),
                   o.min_clearance_to_mesh_m);

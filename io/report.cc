@@ -308,7 +308,8 @@ std::string metricsCsv(const MissionResult& result) {
   for (const ViewRecord& v : result.views) {
     out += std::to_string(v.view) + "," + fixed(v.mission_time_s, 4) + "," + fixed(v.decision_wall_s, 6) + "," +
            fixed(v.decision_cpu_s, 6) + "," + g(v.path_length_m) + "," + g(v.global_uncertainty) + "," +
-           g(v.global_uncertainty_outside) + "," + std::to_string(v.explored_voxels) + "," + g(v.surface_observed_frac) + "," + g(v.surface_good_frac) +
+           g(v.global_uncertainty_outside) + "," + std::to_string(v.explored_voxels) + "," +
+           g(v.surface_observed_frac) + "," + g(v.surface_good_frac) +
            "," + g(v.surface_observed_all_frac) + "," + g(v.direction_change_deg) + "," + g(v.gain) + "," + g(v.cost) + "," + g(v.utility) + "," +
            fixed(v.t_critical_s, 4) + "," + fixed(v.return_time_s, 4) + "," + fixed(v.margin_s, 4) + "," +
            g(v.pose.position_m.x()) + "," + g(v.pose.position_m.y()) + "," + g(v.pose.position_m.z()) + "," +

@@ -837,7 +837,8 @@ struct Explorer::Impl {
       v.global_uncertainty = globalUncertainty(grid);
       v.explored_voxels = exploredVoxels(grid);
       const double nan = std::numeric_limits<double>::quiet_NaN();
-      v.global_uncertainty_outside = truth.all.empty() ? nan : v.global_uncertainty - uncertaintyShare(grid, enclosed);
+      v.global_uncertainty_outside =
+          truth.all.empty() ? nan : v.global_uncertainty - uncertaintyShare(grid, enclosed);
       v.surface_observed_frac = v.surface_good_frac = v.surface_observed_all_frac = nan;
       if (!truth.visible.empty()) {
         const SurfaceCoverage cov = surfaceCoverage(grid, truth.visible);
