@@ -161,6 +161,7 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
   const std::size_t nvox = static_cast<std::size_t>(grid.size());
   if (endpoint_stamp_.size() != nvox) {
     endpoint_stamp_.assign(nvox, 0);
+    endpoint_pos_.assign(nvox, 0);
     free_stamp_.assign(nvox, 0);
     occupied_stamp_.assign(nvox, 0);
     frame_stamp_ = 0;
@@ -182,15 +183,25 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
 
   // 1. Discretise end points (OcTree::computeDiscreteUpdate), keeping first-seen order.
   endpoint_keys_.clear();
+  endpoint_sum_.clear();
+  endpoint_count_.clear();
   outside_keys_.clear();
   for (const auto& p : points_) {
     const Eigen::Vector3f q = f.aligned ? p : f.toFrame(p.cast<double>());
     const Eigen::Vector3i k(f.keyOf(q.x()), f.keyOf(q.y()), f.keyOf(q.z()));
     const std::int64_t i = gridIndex(k.x(), k.y(), k.z());
     if (i >= 0) {
-      if (endpoint_stamp_[i] == stamp) continue;
+      if (endpoint_stamp_[i] == stamp) {
+        const auto e = static_cast<std::size_t>(endpoint_pos_[i]);
+        endpoint_sum_[e] += p;
+        ++endpoint_count_[e];
+        continue;
+      }
       endpoint_stamp_[i] = stamp;
+      endpoint_pos_[i] = static_cast<std::int32_t>(endpoint_keys_.size());
       endpoint_keys_.push_back(k);
+      endpoint_sum_.push_back(p);
+      endpoint_count_.push_back(1);
     } else {
       outside_keys_.push_back(packKey(k));
     }
@@ -224,9 +235,12 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
     return true;
   };
   // The surface rule (MapOptions::protect_surface): a ray carves an occupied voxel that holds a
-  // surface estimate only when it passes within s/4 of the voxel's centre and ends more than
-  // protect_distance from it.
+  // surface estimate only when it passes within s/4 of the voxel's centre (and, with
+  // core_at_surface_point and the voxel at the upper clamp, of its surface point) and ends more
+  // than protect_distance from it.
   const bool protect = map_.protect_surface;
+  const bool at_point = map_.core_at_surface_point;
+  const Eigen::Vector3f to_frame = f.shift_m.cast<float>();  // world -> frame
   const float core_sq = static_cast<float>(0.0625 * f.res * f.res);  // (s / 4)^2
   const float far_sq = static_cast<float>(map_.protectDistanceM() * map_.protectDistanceM());
   Eigen::Vector3f ray_end = o, ray_dir = Eigen::Vector3f::Zero();
@@ -238,6 +252,10 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
     const Eigen::Vector3f ov = v - o;
     const float along = ov.dot(ray_dir);
     if ((ov - along * ray_dir).squaredNorm() >= core_sq) return false;  // clips an edge or corner
+    if (at_point && grid.logOdds(i) >= clamp_max_) {  // confirmed: ... and where it was seen (NaN: not)
+      const Eigen::Vector3f op = grid.surfacePoint(grid.slot(i)) - to_frame - o;
+      if (!((op - op.dot(ray_dir) * ray_dir).squaredNorm() < core_sq)) return false;
+    }
     return !ray_has_end || (ray_end - v).squaredNorm() > far_sq;         // the same surface, grazed
   };
   auto markFreeProtected = [&](int kx, int ky, int kz) {
@@ -303,9 +321,13 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
     ++stats_.occupied_updates;
   }
 
-  // 4. Surface estimates of the voxels hit and occupied.
+  // 4. Surface estimates of the voxels hit and occupied, and where in them the hits lay.
   for (std::int64_t i : occupied_list_)
-    if (grid.state(i) == VoxelState::Occupied) updateSurface(grid, i, origin_m);
+    if (grid.state(i) == VoxelState::Occupied) {
+      updateSurface(grid, i, origin_m);
+      const auto e = static_cast<std::size_t>(endpoint_pos_[i]);
+      grid.setSurfacePoint(grid.slot(i), endpoint_sum_[e] / static_cast<float>(endpoint_count_[e]));
+    }
 }
 
 void MapUpdater::updateSurface(VoxelGrid& grid, std::int64_t i, const Eigen::Vector3d& c_k) {

@@ -7,8 +7,9 @@
 // with OctoMap's log-odds sensor model and clamping, and returns beyond the frame's max range
 // clear free space up to it. One exception, the surface rule (MapOptions::protect_surface,
 // docs/model.md 19): a ray is not a miss for an occupied voxel holding a surface estimate unless
-// it passes within s/4 of the voxel's centre and ends more than MapOptions::protectDistanceM()
-// from it; with protect_surface = false the map equals OctoMap's voxel for voxel. Then every voxel hit in this frame that is occupied gets one pair
+// it passes within s/4 of the voxel's centre (and, at the upper clamp, of its surface point: the
+// mean of the last hits in it; docs/model.md 29) and ends more than MapOptions::protectDistanceM() from it; with
+// protect_surface = false the map equals OctoMap's voxel for voxel. Then every voxel hit in this frame that is occupied gets one pair
 // estimate (Eq. 6-12, MODEL 4) per stored view (a single-view covariance when it has none), the
 // current covariance and the estimates are fused by covariance intersection (closed-form seed,
 // Ceres refinement), and the view centre is stored when at least s from the stored ones (K max).
@@ -70,6 +71,9 @@ class MapUpdater {
   std::vector<std::uint32_t> endpoint_stamp_, free_stamp_, occupied_stamp_;
   std::vector<Eigen::Vector3f> points_;        // world points of the current frame
   std::vector<Eigen::Vector3i> endpoint_keys_;  // distinct end-point world keys
+  std::vector<Eigen::Vector3f> endpoint_sum_;   // in the grid: the sum of the key's points (world)
+  std::vector<std::int32_t> endpoint_count_;    // and their number
+  std::vector<std::int32_t> endpoint_pos_;      // voxel -> its position in endpoint_keys_
   std::vector<std::uint64_t> outside_keys_;  // packed end-point keys outside the grid
   std::vector<std::uint64_t> outside_set_;   // their hash set (kNoKey: empty)
   static constexpr std::uint64_t kNoKey = ~std::uint64_t{0};  // no packed key (63 bits)

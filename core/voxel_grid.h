@@ -40,6 +40,11 @@ struct MapOptions {
   // end. false: OctoMap's rule, every voxel on a ray is a miss.
   bool protect_surface = true;
   double grazing_angle_deg = 10.0;
+  // With protect_surface, a ray must also pass within s/4 of a confirmed voxel's surface point
+  // (where its last frame's hits lay, VoxelGrid::surfacePoint; confirmed: at the upper clamp) to
+  // carve it: a surface near a face of its voxel is not carved by rays through the empty core
+  // (docs/model.md 29). false: the centre only.
+  bool core_at_surface_point = true;
   // The grid's corner on OctoMap's lattice (docs/model.md, decision 22; the saved .ot then shows
   // each voxel where the planner has it); false: at the box minimum itself (MODEL 2 as first
   // built: the .ot is shifted by up to s/2 per axis).
@@ -83,6 +88,9 @@ struct MapOptions {
       "(docs/model.md 19); false: OctoMap's rule");
     v("grazing_angle_deg", grazing_angle_deg,
       "with protect_surface: rays meeting a surface at this angle or steeper do not carve it");
+    v("core_at_surface_point", core_at_surface_point,
+      "with protect_surface: a ray carves a surface voxel at the upper clamp only if it also "
+      "passes within s/4 of where the voxel's hits lay (docs/model.md 29); false: its centre only");
     v("octomap_lattice", octomap_lattice,
       "the grid's corner on OctoMap's lattice (the box minimum rounded down to a multiple of "
       "voxel_size_m), so that map.ot shows each voxel in place; false: at the box minimum");
@@ -167,6 +175,8 @@ class VoxelGrid {
   // sigma_max^2 = 1e7 m^2 along the ray and ~1e-5 m^2 across it: inverting that by cofactors
   // (Matrix3d::inverse) loses every digit of the small eigenvalues, the decomposition does not.
   Eigen::Matrix3d information(std::int32_t s) const;
+  // Where the surface lies in the voxel: the mean of the points of the last frame that hit it
+  // (world frame; the voxel's centre until a frame sets it, and in maps of format 1 to 4).
   const Eigen::Vector3f& surfacePoint(std::int32_t s) const { return surface_point_[s]; }
 
   // --- mutation (used by the map update; kept small and explicit) ---

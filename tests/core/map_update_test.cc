@@ -293,6 +293,56 @@ TEST(MapUpdater, AThinWallSeenAtGrazingAnglesKeepsItsSurface) {
   EXPECT_LT(wallVoxelsLeftAfterGrazingViews(octomap_rule), 56);  // the erosion the rule prevents
 }
 
+// docs/model.md 29: a wall whose plane (x = 0.02 m) lies near a face of its voxels, 0.23 m from
+// their centres, seen head-on `head_on_frames` times, then by rays along it through the voxels'
+// centres (x = 0.25 m) that end on a wall 7 to 10.5 m beyond. Those rays pass through the
+// voxels' cores, where nothing is, and far from their own end: by the centre alone (decision 19)
+// every frame of them is a miss for each wall voxel; they pass 0.23 m from where the wall was
+// seen, so once the wall is confirmed (at the upper clamp) they are not misses for it.
+int wallVoxelsLeftAfterRaysAlongItsFace(const MapOptions& m, int head_on_frames, int along_frames,
+                                        VoxelGrid* out = nullptr) {
+  Box box;
+  box.min_m = Eigen::Vector3d(-2, -10, 0);
+  box.max_m = Eigen::Vector3d(6, 6, 5);
+  VoxelGrid g(box, m);
+  MapUpdater u(m, CameraOptions{});
+  auto voxelCentre = [](int j) { return Eigen::Vector3f(0.25f, -1.75f + 0.5f * j, 2.25f); };
+  PointCloudFrame head_on;
+  head_on.origin_m = {5.0, 0.0, 2.25};
+  for (int j = 0; j < 8; ++j) head_on.points_m.emplace_back(0.02f, -1.75f + 0.5f * j, 2.25f);
+  for (int f = 0; f < head_on_frames; ++f) u.integrate(g, head_on);
+  for (int j = 0; j < 8; ++j) EXPECT_EQ(stateAt(g, voxelCentre(j)), VoxelState::Occupied) << j;
+  for (int f = 0; f < along_frames; ++f) {
+    PointCloudFrame along;
+    along.origin_m = {0.25, 5.25, 2.25};
+    along.points_m = {Eigen::Vector3f(0.25f, -8.75f, 2.25f)};
+    u.integrate(g, along);
+  }
+  int left = 0;
+  for (int j = 0; j < 8; ++j) left += stateAt(g, voxelCentre(j)) == VoxelState::Occupied;
+  if (out) *out = g;
+  return left;
+}
+
+TEST(MapUpdater, RaysThroughTheEmptyCoreOfAVoxelWhoseSurfaceIsNearAFaceDoNotCarveIt) {
+  VoxelGrid g(smallBox(), MapOptions{});
+  // Confirmed by five head-on frames (0.85 each, clamped at 3.48), then 12 frames along it.
+  EXPECT_EQ(wallVoxelsLeftAfterRaysAlongItsFace(MapOptions{}, 5, 12, &g), 8);
+  // The surface points are the head-on hits, (0.02, y, 2.25), not the centres.
+  const Eigen::Vector3i k = g.keyOf(Eigen::Vector3d(0.25, 0.25, 2.25));
+  const std::int32_t s = g.slot(g.index(k.x(), k.y(), k.z()));
+  ASSERT_GE(s, 0);
+  EXPECT_LT((g.surfacePoint(s) - Eigen::Vector3f(0.02f, 0.25f, 2.25f)).norm(), 1e-6f);
+  EXPECT_FLOAT_EQ(g.logOdds(g.index(k.x(), k.y(), k.z())), logit(MapOptions{}.clamp_max));
+  // By the centre alone the same rays carve it: 3.48 - 12 x 0.41 < 0.
+  MapOptions centre_only;
+  centre_only.core_at_surface_point = false;
+  EXPECT_EQ(wallVoxelsLeftAfterRaysAlongItsFace(centre_only, 5, 12), 0);
+  // Seen once (0.85, not confirmed) the centre's test applies and three frames carve it, as a
+  // voxel that a rounding of the end point made occupied next to a surface should be.
+  EXPECT_EQ(wallVoxelsLeftAfterRaysAlongItsFace(MapOptions{}, 1, 3), 0);
+}
+
 // The rule still lets real evidence through: a lone surface voxel in open space (one stray
 // return) that later rays pass straight through, along its centre line and on to a wall 8 m
 // behind it (beyond the 5 m of the rule), is carved after three frames, as OctoMap would
