@@ -8,8 +8,9 @@
 // clear free space up to it. One exception, the surface rule (MapOptions::protect_surface,
 // docs/model.md 19): a ray is not a miss for an occupied voxel holding a surface estimate unless
 // it passes within s/4 of the voxel's centre (and, at the upper clamp, of its surface point: the
-// mean of the last hits in it; docs/model.md 29) and ends more than MapOptions::protectDistanceM() from it; with
-// protect_surface = false the map equals OctoMap's voxel for voxel. Then every voxel hit in this frame that is occupied gets one pair
+// mean of the last hits in it; docs/model.md 29) and ends more than
+// MapOptions::protectDistanceM() from it; with protect_surface = false the map equals OctoMap's
+// voxel for voxel. Then every voxel hit in this frame that is occupied gets one pair
 // estimate (Eq. 6-12, MODEL 4) per stored view (a single-view covariance when it has none), the
 // current covariance and the estimates are fused by covariance intersection (closed-form seed,
 // Ceres refinement), and the view centre is stored when at least s from the stored ones (K max).

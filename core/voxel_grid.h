@@ -176,7 +176,7 @@ class VoxelGrid {
   // (Matrix3d::inverse) loses every digit of the small eigenvalues, the decomposition does not.
   Eigen::Matrix3d information(std::int32_t s) const;
   // Where the surface lies in the voxel: the mean of the points of the last frame that hit it
-  // (world frame; the voxel's centre until a frame sets it, and in maps of format 1 to 4).
+  // (world frame; the voxel's centre until a frame sets it, and in maps saved before 2026-12-24).
   const Eigen::Vector3f& surfacePoint(std::int32_t s) const { return surface_point_[s]; }
 
   // --- mutation (used by the map update; kept small and explicit) ---
