@@ -65,7 +65,7 @@ TEST(SimulateCommand, WritesEveryOutputWithTheDocumentedColumns) {
     EXPECT_LE(num(m[i][col[5]]), num(m[i - 1][col[5]]) + 0.01);
     EXPECT_GE(num(m[i][col[4]]), num(m[i - 1][col[4]]));  // path length accumulates
   }
-  // The house's inside (the voxels its surface encloses, some 16 % of the box) stays mostly
+  // The house's inside (the voxels its surface encloses, 4 435 of the box's 28 560) stays mostly
   // unknown after 3 views from outside: the uncertainty outside it is well below the whole.
   for (std::size_t i = 1; i < m.size(); ++i) {
     EXPECT_GT(num(m[i][col[16]]), 0.0);
