@@ -58,19 +58,16 @@ std::vector<std::int64_t> enclosedVoxels(const VoxelGrid& grid, const std::vecto
     for (int kb = 0; kb < dims[b]; ++kb)
       for (int kc = 0; kc < dims[c]; ++kc) {
         const std::int64_t base = kb * stride[b] + kc * stride[c];
-        // Direction -a (bit 2a + 1): walking up the line, what lies below; -z starts on the ground.
-        bool met = a == 2;
-        for (int k = 0; k < dims[a]; ++k) {
-          const std::size_t i = static_cast<std::size_t>(base + k * stride[a]);
-          if (met) sides[i] |= static_cast<std::uint8_t>(1u << (2 * a + 1));
-          met = met || surface[i];
-        }
-        met = false;  // direction +a (bit 2a): walking down the line
-        for (int k = dims[a] - 1; k >= 0; --k) {
-          const std::size_t i = static_cast<std::size_t>(base + k * stride[a]);
-          if (met) sides[i] |= static_cast<std::uint8_t>(1u << (2 * a));
-          met = met || surface[i];
-        }
+        // Walking the line from `first` by `step`, marks `bit` behind the first surface voxel.
+        auto sweep = [&](int first, int step, int bit, bool met) {
+          for (int k = first; k >= 0 && k < dims[a]; k += step) {
+            const std::size_t i = static_cast<std::size_t>(base + k * stride[a]);
+            if (met) sides[i] |= static_cast<std::uint8_t>(1u << bit);
+            met = met || surface[i];
+          }
+        };
+        sweep(0, 1, 2 * a + 1, a == 2);  // direction -a: what lies below; -z starts on the ground
+        sweep(dims[a] - 1, -1, 2 * a, false);  // direction +a
       }
   }
   std::vector<std::int64_t> out;

@@ -55,6 +55,11 @@ TEST_F(MapIoTest, RoundTripIsBitForBit) {
   // The information derived from each covariance (not saved) comes back bit for bit too, so a
   // loaded map gives the same gains.
   EXPECT_EQ(loaded.surfaceInformationArray(), state().surfaceInformationArray());
+  // The surface points are where the hits lay (docs/model.md 29), not the centres, and come back.
+  int off_centre = 0;
+  for (std::int32_t s = 0; s < state().numSlots(); ++s)
+    off_centre += (state().surfacePoint(s) - state().center(state().slotVoxel(s)).cast<float>()).norm() > 1e-4f;
+  EXPECT_GT(off_centre, state().numSlots() / 2);
   // The .ot is a standard OcTree (what octovis opens) with the occupancy of the map.
   std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(stem + ".ot"));
   auto* tree = dynamic_cast<octomap::OcTree*>(t.get());
@@ -106,6 +111,20 @@ TEST_F(MapIoTest, ErrorsInsideTheDataNameTheFile) {
   const std::string e = loadError(stem);
   EXPECT_EQ(e.rfind("map file " + stem + ".vmap: map surface voxel ", 0), 0u) << e;
   EXPECT_NE(e.find("non-finite stored view"), std::string::npos) << e;
+}
+
+TEST_F(MapIoTest, ANonFiniteSurfacePointIsRefused) {
+  // The surface rule reads the point (a NaN would make a confirmed voxel uncarvable): refused.
+  VoxelGrid g = state();
+  std::vector<Eigen::Vector3f> points = g.surfacePointArray();
+  points[3] = Eigen::Vector3f(std::nanf(""), 0.0f, 0.0f);
+  const std::string e = test_support::inputErrorOf(
+      [&] {
+        g.restore(g.logOddsArray(), g.stateArray(), g.slotVoxelArray(), g.covarianceArray(), g.numViewsArray(),
+                  g.viewArray(), points);
+      },
+      "");
+  EXPECT_EQ(e, "map surface voxel 3 has a non-finite surface point");
 }
 
 TEST_F(MapIoTest, TheVmapAloneIsTheMap) {
