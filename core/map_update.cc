@@ -236,10 +236,11 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
   };
   // The surface rule (MapOptions::protect_surface): a ray carves an occupied voxel that holds a
   // surface estimate only when it passes within s/4 of the voxel's centre (and, with
-  // core_at_surface_point and the voxel at the upper clamp, of its surface point) and ends more
-  // than protect_distance from it.
+  // core_at_surface_point and the voxel confirmed, of its surface point; confirmed: the latch of
+  // spaced_misses, without it at the upper clamp) and ends more than protect_distance from it.
   const bool protect = map_.protect_surface;
   const bool at_point = map_.core_at_surface_point;
+  const bool spaced = protect && map_.spaced_misses;
   const Eigen::Vector3f to_frame = f.shift_m.cast<float>();  // world -> frame
   const float core_sq = static_cast<float>(0.0625 * f.res * f.res);  // (s / 4)^2
   const float far_sq = static_cast<float>(map_.protectDistanceM() * map_.protectDistanceM());
@@ -252,7 +253,8 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
     const Eigen::Vector3f ov = v - o;
     const float along = ov.dot(ray_dir);
     if ((ov - along * ray_dir).squaredNorm() >= core_sq) return false;  // clips an edge or corner
-    if (at_point && grid.logOdds(i) >= clamp_max_) {  // confirmed: ... and where it was seen (NaN: not)
+    const bool confirmed = spaced ? grid.surfaceConfirmed(grid.slot(i)) : grid.logOdds(i) >= clamp_max_;
+    if (at_point && confirmed) {  // ... and where it was seen (NaN: not)
       const Eigen::Vector3f op = grid.surfacePoint(grid.slot(i)) - to_frame - o;
       if (!((op - op.dot(ray_dir) * ray_dir).squaredNorm() < core_sq)) return false;
     }
@@ -299,15 +301,29 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
     }
   }
 
-  // 3. Log-odds updates, each voxel once; occupied wins over free.
+  // 3. Log-odds updates, each voxel once; occupied wins over free. With spaced_misses a confirmed
+  // voxel takes a miss only from a camera at least s from the one of its last applied miss (a
+  // NaN camera, none yet, compares false). A voxel that is no longer occupied is not confirmed
+  // and has no last miss.
+  const Eigen::Vector3f camera = origin_m.cast<float>();
+  const auto spacing_sq = static_cast<float>(f.res * f.res);
   for (std::int64_t i : free_list_) {
     if (occupied_stamp_[i] == stamp) continue;
     float l = grid.logOdds(i);
     if (grid.state(i) != VoxelState::Unknown && l <= clamp_min_) continue;
+    const std::int32_t s = grid.state(i) == VoxelState::Occupied ? grid.slot(i) : -1;
+    if (spaced && s >= 0 && grid.surfaceConfirmed(s)) {
+      if ((grid.lastMissCamera(s) - camera).squaredNorm() < spacing_sq) {
+        ++stats_.spaced_misses;
+        continue;
+      }
+      grid.setLastMissCamera(s, camera);
+    }
     l += miss_log_odds_;
     if (l < clamp_min_) l = clamp_min_;
     if (l > clamp_max_) l = clamp_max_;
     grid.setLogOdds(i, l);
+    if (s >= 0 && grid.state(i) != VoxelState::Occupied) grid.clearSurfaceConfirmed(s);
     ++stats_.free_updates;
   }
   for (std::int64_t i : occupied_list_) {
@@ -327,6 +343,7 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
       updateSurface(grid, i, origin_m);
       const auto e = static_cast<std::size_t>(endpoint_pos_[i]);
       grid.setSurfacePoint(grid.slot(i), endpoint_sum_[e] / static_cast<float>(endpoint_count_[e]));
+      if (grid.logOdds(i) >= clamp_max_) grid.setSurfaceConfirmed(grid.slot(i));
     }
 }
 

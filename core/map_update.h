@@ -9,7 +9,9 @@
 // docs/model.md 19): a ray is not a miss for an occupied voxel holding a surface estimate unless
 // it passes within s/4 of the voxel's centre (and, at the upper clamp, of its surface point: the
 // mean of the last hits in it; docs/model.md 29) and ends more than
-// MapOptions::protectDistanceM() from it; with protect_surface = false the map equals OctoMap's
+// MapOptions::protectDistanceM() from it, and a confirmed voxel (it reached the upper clamp and
+// has not been free since) takes at most one miss per voxel size of camera motion
+// (MapOptions::spaced_misses, docs/model.md 30); with protect_surface = false the map equals OctoMap's
 // voxel for voxel. Then every voxel hit in this frame that is occupied gets one pair
 // estimate (Eq. 6-12, MODEL 4) per stored view (a single-view covariance when it has none), the
 // current covariance and the estimates are fused by covariance intersection (closed-form seed,
@@ -40,6 +42,7 @@ struct IntegrationStats {
   std::int64_t ci_refined = 0;         // fusions improved by the Ceres refinement
   std::int64_t views_stored = 0;
   std::int64_t protected_misses = 0;   // misses not applied by the surface rule (per ray)
+  std::int64_t spaced_misses = 0;      // misses not applied by the spacing rule (per voxel)
   std::int64_t no_return_rays = 0;     // sampled no-return pixels walked (depth frames)
   std::int64_t no_return_voxels = 0;   // unknown voxels that counted this frame's no-return
 };

@@ -1,6 +1,7 @@
 #include "core/octomap_convert.h"
 
 #include <cmath>
+#include <limits>
 
 #include "core/check.h"
 #include "core/error.h"
@@ -63,8 +64,16 @@ void occupancyFromOcTree(const octomap::OcTree& tree, VoxelGrid& grid) {
   std::vector<std::uint8_t> nv = grid.numViewsArray();
   std::vector<Eigen::Vector3f> views = grid.viewArray();
   std::vector<Eigen::Vector3f> pts = grid.surfacePointArray();
+  // The confirmed flags and last-miss cameras are kept where the voxel stays occupied.
+  std::vector<std::uint8_t> confirmed = grid.confirmedArray();
+  std::vector<Eigen::Vector3f> cameras = grid.lastMissCameraArray();
+  for (std::size_t s = 0; s < confirmed.size(); ++s)
+    if (state[slot_voxel[s]] != static_cast<std::uint8_t>(VoxelState::Occupied)) {
+      confirmed[s] = 0;
+      cameras[s] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    }
   grid.restore(std::move(log_odds), std::move(state), std::move(slot_voxel), std::move(cov), std::move(nv),
-               std::move(views), std::move(pts));
+               std::move(views), std::move(pts), std::move(confirmed), std::move(cameras));
 }
 
 }  // namespace vantage

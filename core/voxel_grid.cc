@@ -112,6 +112,8 @@ std::int32_t VoxelGrid::ensureSlot(std::int64_t i) {
   num_views_.push_back(0);
   views_.resize(views_.size() + max_views_, Eigen::Vector3f::Zero());
   surface_point_.push_back(center(i).cast<float>());
+  confirmed_.push_back(0);
+  miss_camera_.push_back(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   return s;
 }
 
@@ -126,6 +128,11 @@ void VoxelGrid::setCovariance(std::int32_t s, const Eigen::Matrix3d& c) {
   updateInformation(s);
 }
 
+void VoxelGrid::clearSurfaceConfirmed(std::int32_t s) {
+  confirmed_[s] = 0;
+  miss_camera_[s] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+}
+
 bool VoxelGrid::addView(std::int32_t s, const Eigen::Vector3f& c) {
   const int n = num_views_[s];
   if (n >= max_views_) return false;
@@ -137,14 +144,16 @@ bool VoxelGrid::addView(std::int32_t s, const Eigen::Vector3f& c) {
 void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> state,
                         std::vector<std::int64_t> slot_voxel, std::vector<double> covariance,
                         std::vector<std::uint8_t> num_views, std::vector<Eigen::Vector3f> views,
-                        std::vector<Eigen::Vector3f> surface_points) {
+                        std::vector<Eigen::Vector3f> surface_points, std::vector<std::uint8_t> confirmed,
+                        std::vector<Eigen::Vector3f> miss_cameras) {
   const std::int64_t n = size();
   const std::size_t slots = slot_voxel.size();
   if (static_cast<std::int64_t>(log_odds.size()) != n || static_cast<std::int64_t>(state.size()) != n)
     throw InputError("map data has " + std::to_string(log_odds.size()) + " voxels, expected " +
                      std::to_string(n));
   if (covariance.size() != 6 * slots || num_views.size() != slots ||
-      views.size() != slots * static_cast<std::size_t>(max_views_) || surface_points.size() != slots)
+      views.size() != slots * static_cast<std::size_t>(max_views_) || surface_points.size() != slots ||
+      confirmed.size() != slots || miss_cameras.size() != slots)
     throw InputError("map surface data is inconsistent with its " + std::to_string(slots) +
                      " surface voxels");
   std::vector<std::int32_t> slot_of(n, -1);
@@ -164,6 +173,17 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
     if (!surface_points[s].allFinite())
       throw InputError("map surface voxel " + std::to_string(s) +
                        " has a non-finite surface point");
+    if (confirmed[s] > 1 ||
+        (confirmed[s] == 1 && state[slot_voxel[s]] != static_cast<std::uint8_t>(VoxelState::Occupied)))
+      throw InputError("map surface voxel " + std::to_string(s) + " has confirmed flag " +
+                       std::to_string(confirmed[s]) + ": must be 0, or 1 on an occupied voxel");
+    const Eigen::Vector3f& c_miss = miss_cameras[s];
+    if (!c_miss.allFinite() && !c_miss.array().isNaN().all())
+      throw InputError("map surface voxel " + std::to_string(s) +
+                       " has a last-miss camera that is neither finite nor all NaN (none)");
+    if (c_miss.allFinite() && confirmed[s] == 0)
+      throw InputError("map surface voxel " + std::to_string(s) +
+                       " has a last-miss camera but is not confirmed (only a confirmed voxel has one)");
     slot_of[slot_voxel[s]] = static_cast<std::int32_t>(s);
   }
   for (std::int64_t i = 0; i < n; ++i)
@@ -177,6 +197,8 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
   num_views_ = std::move(num_views);
   views_ = std::move(views);
   surface_point_ = std::move(surface_points);
+  confirmed_ = std::move(confirmed);
+  miss_camera_ = std::move(miss_cameras);
   surface_information_.assign(kInformationEigenSize * slots, 0.0);
   for (std::size_t s = 0; s < slots; ++s) updateInformation(static_cast<std::int32_t>(s));
   no_return_.assign(static_cast<std::size_t>(n), 0);
@@ -192,12 +214,25 @@ void VoxelGrid::restoreNoReturnFrames(std::vector<std::uint8_t> counts) {
   ++stamp_.revision;
 }
 
+namespace {
+// Equal element by element, a NaN camera (none) equal to a NaN camera.
+bool sameCameras(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const bool none_a = a[k].array().isNaN().all(), none_b = b[k].array().isNaN().all();
+    if (none_a != none_b || (!none_a && a[k] != b[k])) return false;
+  }
+  return true;
+}
+}  // namespace
+
 bool VoxelGrid::operator==(const VoxelGrid& o) const {
   return nx_ == o.nx_ && ny_ == o.ny_ && nz_ == o.nz_ && origin_ == o.origin_ &&
          voxel_size_m_ == o.voxel_size_m_ && max_views_ == o.max_views_ &&
          log_odds_ == o.log_odds_ && state_ == o.state_ && surface_slot_ == o.surface_slot_ &&
          slot_voxel_ == o.slot_voxel_ && covariance_ == o.covariance_ &&
          num_views_ == o.num_views_ && views_ == o.views_ && surface_point_ == o.surface_point_ &&
+         confirmed_ == o.confirmed_ && sameCameras(miss_camera_, o.miss_camera_) &&
          no_return_ == o.no_return_;
 }
 

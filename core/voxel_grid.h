@@ -41,10 +41,16 @@ struct MapOptions {
   bool protect_surface = true;
   double grazing_angle_deg = 10.0;
   // With protect_surface, a ray must also pass within s/4 of a confirmed voxel's surface point
-  // (where its last frame's hits lay, VoxelGrid::surfacePoint; confirmed: at the upper clamp) to
+  // (where its last frame's hits lay, VoxelGrid::surfacePoint; confirmed: see spaced_misses) to
   // carve it: a surface near a face of its voxel is not carved by rays through the empty core
   // (docs/model.md 29). false: the centre only.
   bool core_at_surface_point = true;
+  // With protect_surface, a confirmed voxel (one that reached the upper clamp and has not been
+  // free since, VoxelGrid::surfaceConfirmed; it then replaces "at the upper clamp" above too) takes
+  // at most one miss per voxel size of camera motion: a frame whose camera is within s of the
+  // camera of the voxel's last applied miss repeats that evidence and changes nothing
+  // (docs/model.md 30). false: a miss from every frame, and decision 29 at the upper clamp only.
+  bool spaced_misses = true;
   // The grid's corner on OctoMap's lattice (docs/model.md, decision 22; the saved .ot then shows
   // each voxel where the planner has it); false: at the box minimum itself (MODEL 2 as first
   // built: the .ot is shifted by up to s/2 per axis).
@@ -91,6 +97,10 @@ struct MapOptions {
     v("core_at_surface_point", core_at_surface_point,
       "with protect_surface: a ray carves a surface voxel at the upper clamp only if it also "
       "passes within s/4 of where the voxel's hits lay (docs/model.md 29); false: its centre only");
+    v("spaced_misses", spaced_misses,
+      "with protect_surface: a confirmed surface voxel takes at most one miss per voxel size of "
+      "camera motion (frames from nearly the same place repeat one piece of evidence; "
+      "docs/model.md 30); false: one from every frame");
     v("octomap_lattice", octomap_lattice,
       "the grid's corner on OctoMap's lattice (the box minimum rounded down to a multiple of "
       "voxel_size_m), so that map.ot shows each voxel in place; false: at the box minimum");
@@ -178,12 +188,20 @@ class VoxelGrid {
   // Where the surface lies in the voxel: the mean of the points of the last frame that hit it
   // (world frame; the voxel's centre until a frame sets it, and in maps saved before 2026-12-24).
   const Eigen::Vector3f& surfacePoint(std::int32_t s) const { return surface_point_[s]; }
+  // Confirmed: the voxel reached the upper clamp and has not been free since (docs/model.md 30).
+  bool surfaceConfirmed(std::int32_t s) const { return confirmed_[s] != 0; }
+  // The camera centre of the last miss applied to a confirmed voxel since it was confirmed
+  // (world; NaN: none).
+  const Eigen::Vector3f& lastMissCamera(std::int32_t s) const { return miss_camera_[s]; }
 
   // --- mutation (used by the map update; kept small and explicit) ---
   void setLogOdds(std::int64_t i, float l);  // updates state from the threshold
   std::int32_t ensureSlot(std::int64_t i);    // creates a slot (covariance sigma_max^2 I)
   void setCovariance(std::int32_t s, const Eigen::Matrix3d& c);
   void setSurfacePoint(std::int32_t s, const Eigen::Vector3f& p) { surface_point_[s] = p; }
+  void setSurfaceConfirmed(std::int32_t s) { confirmed_[s] = 1; }
+  void clearSurfaceConfirmed(std::int32_t s);  // and the last-miss camera
+  void setLastMissCamera(std::int32_t s, const Eigen::Vector3f& c) { miss_camera_[s] = c; }
   // Appends a view centre if fewer than K are stored; returns false when full.
   bool addView(std::int32_t s, const Eigen::Vector3f& c);
 
@@ -211,6 +229,8 @@ class VoxelGrid {
   const std::vector<Eigen::Vector3f>& viewArray() const { return views_; }    // K per slot
   const std::vector<std::uint8_t>& numViewsArray() const { return num_views_; }
   const std::vector<Eigen::Vector3f>& surfacePointArray() const { return surface_point_; }
+  const std::vector<std::uint8_t>& confirmedArray() const { return confirmed_; }
+  const std::vector<Eigen::Vector3f>& lastMissCameraArray() const { return miss_camera_; }
   const std::vector<std::int64_t>& slotVoxelArray() const { return slot_voxel_; }
   const std::vector<std::uint8_t>& noReturnArray() const { return no_return_; }
 
@@ -224,12 +244,14 @@ class VoxelGrid {
   std::uint64_t stateRevision() const { return stamp_.revision; }
   std::uint64_t occupancyRevision() const { return stamp_.occupancy_revision; }
 
-  // Restores the whole state from raw arrays (serialisation); sizes are checked, InputError. The
-  // no-return counts start at 0 (restoreNoReturnFrames).
+  // Restores the whole state from raw arrays (serialisation); sizes are checked, InputError (also
+  // a confirmed flag not 0 or 1, or set on a voxel that is not occupied, and a last-miss camera
+  // neither finite nor all NaN, or on a voxel that is not confirmed). The no-return counts start at 0 (restoreNoReturnFrames).
   void restore(std::vector<float> log_odds, std::vector<std::uint8_t> state,
                std::vector<std::int64_t> slot_voxel, std::vector<double> covariance,
                std::vector<std::uint8_t> num_views, std::vector<Eigen::Vector3f> views,
-               std::vector<Eigen::Vector3f> surface_points);
+               std::vector<Eigen::Vector3f> surface_points, std::vector<std::uint8_t> confirmed,
+               std::vector<Eigen::Vector3f> miss_cameras);
 
   bool operator==(const VoxelGrid& o) const;
 
@@ -256,6 +278,8 @@ class VoxelGrid {
   std::vector<std::uint8_t> num_views_;
   std::vector<Eigen::Vector3f> views_;
   std::vector<Eigen::Vector3f> surface_point_;
+  std::vector<std::uint8_t> confirmed_;
+  std::vector<Eigen::Vector3f> miss_camera_;
   std::vector<std::uint8_t> no_return_;
 
   struct Stamp {

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -214,6 +215,10 @@ std::string saveMap(const VoxelGrid& grid, const std::string& path) {
     w.put(length);
     w.putArray(no_return.data() + start, length);
   }
+  // Version 5: per surface voxel its confirmed flag and the camera of its last applied miss
+  // (docs/model.md 30; NaN: none).
+  w.putArray(grid.confirmedArray().data(), slots);
+  w.putArray(reinterpret_cast<const float*>(grid.lastMissCameraArray().data()), 3 * slots);
   const std::uint64_t checksum = fnv1a(w.bytes().data(), w.bytes().size());
   w.put(checksum);
 
@@ -340,6 +345,15 @@ VoxelGrid loadMapFile(const std::string& stem) {
       r.getArray(counts.data() + at, runs.back().second, "the no-return counts");
     }
   }
+  // Version 5 holds the confirmed flags and last-miss cameras; before it they are derived: a voxel
+  // at the upper clamp is confirmed, with no miss yet (checked once the occupancy is known).
+  std::vector<std::uint8_t> confirmed;
+  std::vector<Eigen::Vector3f> miss_cameras(ns, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  if (version >= 5) {
+    confirmed.resize(ns);
+    r.getArray(confirmed.data(), ns, "the confirmed flags");
+    r.getArray(reinterpret_cast<float*>(miss_cameras.data()), 3 * ns, "the last-miss cameras");
+  }
   const std::size_t body = r.pos();
   const auto checksum = r.get<std::uint64_t>("the checksum");
   if (r.pos() != vmap.size())
@@ -391,8 +405,16 @@ VoxelGrid loadMapFile(const std::string& stem) {
   if (!ot_in) throw InputError("map file " + octree_file + " is truncated or corrupt (octree data)");
   try {
     occupancyFromOcTree(*tree, grid);
+    if (version < 5) {
+      const float clamp_max = logit(o.clamp_max);
+      confirmed.resize(ns);
+      for (std::size_t j = 0; j < ns; ++j)
+        confirmed[j] = slot_voxel[j] >= 0 && slot_voxel[j] < grid.size() &&
+                       grid.state(slot_voxel[j]) == VoxelState::Occupied && grid.logOdds(slot_voxel[j]) >= clamp_max;
+    }
     grid.restore(grid.logOddsArray(), grid.stateArray(), std::move(slot_voxel), std::move(cov),
-                 std::move(num_views), std::move(views), std::move(points));
+                 std::move(num_views), std::move(views), std::move(points), std::move(confirmed),
+                 std::move(miss_cameras));
     std::vector<std::uint8_t> no_return(static_cast<std::size_t>(grid.size()), 0);
     std::uint64_t end = 0;  // of the previous run
     std::size_t at = 0;

@@ -72,7 +72,7 @@ class MapLock {
 // and the no-return counts (VoxelGrid::noReturnFrames). Version 3 had the grid on the OctoMap
 // lattice, versions 1 and 2 at the box corner; they load so (with no no-return counts) and are
 // saved as version 4 with that alignment, so that a map keeps its voxels where they were.
-constexpr std::uint32_t kMapFormatVersion = 4;
+constexpr std::uint32_t kMapFormatVersion = 5;
 
 namespace testing {
 // Called after each step k of saveMap (1 new .vmap written to its temporary, 2 the current one

@@ -334,9 +334,11 @@ TEST(MapUpdater, RaysThroughTheEmptyCoreOfAVoxelWhoseSurfaceIsNearAFaceDoNotCarv
   ASSERT_GE(s, 0);
   EXPECT_LT((g.surfacePoint(s) - Eigen::Vector3f(0.02f, 0.25f, 2.25f)).norm(), 1e-6f);
   EXPECT_FLOAT_EQ(g.logOdds(g.index(k.x(), k.y(), k.z())), logit(MapOptions{}.clamp_max));
-  // By the centre alone the same rays carve it: 3.48 - 12 x 0.41 < 0.
+  // By the centre alone the same rays carve it: 3.48 - 12 x 0.41 < 0 (the frames from one place
+  // counted one by one, as before decision 30).
   MapOptions centre_only;
   centre_only.core_at_surface_point = false;
+  centre_only.spaced_misses = false;
   EXPECT_EQ(wallVoxelsLeftAfterRaysAlongItsFace(centre_only, 5, 12), 0);
   // Seen once (0.85, not confirmed) the centre's test applies and three frames carve it, as a
   // voxel that a rounding of the end point made occupied next to a surface should be.
@@ -367,6 +369,80 @@ TEST(MapUpdater, RaysThroughASurfaceVoxelsCoreFarFromTheirEndStillCarveIt) {
     u.integrate(g, through);
     EXPECT_EQ(stateAt(g, stray), f < 2 ? VoxelState::Occupied : VoxelState::Free) << f;
     EXPECT_EQ(u.lastStats().protected_misses, 0);
+  }
+}
+
+// Decision 30: a confirmed voxel takes one miss per voxel size of camera motion. The stray voxel
+// of the test above, confirmed by five frames (0.85 each, clamped at logit(0.97) = 3.476), then
+// rays through its centre and its surface point on to a wall 8 m behind it: from one place, ten
+// frames apply one miss (3.476 - 0.405); from places 0.5 m = s apart along the ray, one each, so
+// that it is free after the ninth place (3.476 - 8 x 0.405 = 0.23 > 0, - 9 x 0.405 = -0.17 < 0),
+// however many frames each place sends. Without the rule ten frames from one place carve it.
+TEST(MapUpdater, AConfirmedVoxelTakesOneMissPerVoxelSizeOfCameraMotion) {
+  Box box;
+  box.min_m = Eigen::Vector3d(-4, -8, 0);
+  box.max_m = Eigen::Vector3d(16, 4, 5);
+  const Eigen::Vector3f stray(5.25f, 0.25f, 2.25f);
+  auto confirmed = [&](const MapOptions& m, VoxelGrid& g, MapUpdater& u) {
+    PointCloudFrame first;
+    first.origin_m = {5.25, -5.0, 2.25};
+    first.points_m = {stray};
+    for (int k = 0; k < 5; ++k) u.integrate(g, first);
+    const Eigen::Vector3i key = g.keyOf(stray.cast<double>());
+    const std::int32_t s = g.slot(g.index(key.x(), key.y(), key.z()));
+    EXPECT_TRUE(g.surfaceConfirmed(s));
+    EXPECT_FLOAT_EQ(g.logOdds(g.slotVoxel(s)), logit(m.clamp_max));
+    EXPECT_TRUE(g.lastMissCamera(s).array().isNaN().all());
+    return s;
+  };
+  auto through = [](double x) {
+    PointCloudFrame f;
+    f.origin_m = {x, 0.25, 2.25};                           // looking along -x
+    f.points_m = {Eigen::Vector3f(-2.75f, 0.25f, 2.25f)};  // 8 m behind the stray voxel
+    return f;
+  };
+  {
+    const MapOptions m;
+    VoxelGrid g(box, m);
+    MapUpdater u(m, CameraOptions{});
+    const std::int32_t s = confirmed(m, g, u);
+    for (int k = 0; k < 10; ++k) {
+      u.integrate(g, through(7.25));
+      EXPECT_EQ(u.lastStats().spaced_misses, k == 0 ? 0 : 1) << k;
+    }
+    EXPECT_FLOAT_EQ(g.logOdds(g.slotVoxel(s)), logit(m.clamp_max) + logit(m.prob_miss));
+    EXPECT_EQ(g.lastMissCamera(s), Eigen::Vector3f(7.25f, 0.25f, 2.25f));
+    for (int place = 1; place < 8; ++place) {
+      for (int k = 0; k < 3; ++k) u.integrate(g, through(7.25 + 0.5 * place));
+      EXPECT_EQ(stateAt(g, stray), VoxelState::Occupied) << place;
+    }
+    u.integrate(g, through(7.25 + 0.5 * 8));  // the ninth miss: 3.476 - 9 x 0.405 = -0.173
+    EXPECT_EQ(stateAt(g, stray), VoxelState::Free);
+    EXPECT_FALSE(g.surfaceConfirmed(s));  // free: the latch is off, and its last miss forgotten
+    EXPECT_TRUE(g.lastMissCamera(s).array().isNaN().all());
+    // Hit once more it is occupied (0.847 - 0.173) but not confirmed, so misses count frame by
+    // frame: two from one place carve it (0.674 - 0.811 < 0).
+    PointCloudFrame again;
+    again.origin_m = {5.25, -5.0, 2.25};
+    again.points_m = {stray};
+    u.integrate(g, again);
+    ASSERT_EQ(stateAt(g, stray), VoxelState::Occupied);
+    EXPECT_FALSE(g.surfaceConfirmed(s));
+    u.integrate(g, through(7.25));
+    u.integrate(g, through(7.25));
+    EXPECT_EQ(stateAt(g, stray), VoxelState::Free);
+  }
+  {
+    MapOptions m;
+    m.spaced_misses = false;
+    VoxelGrid g(box, m);
+    MapUpdater u(m, CameraOptions{});
+    confirmed(m, g, u);
+    for (int k = 0; k < 10; ++k) {
+      u.integrate(g, through(7.25));
+      EXPECT_EQ(stateAt(g, stray), k < 8 ? VoxelState::Occupied : VoxelState::Free) << k;
+      EXPECT_EQ(u.lastStats().spaced_misses, 0);
+    }
   }
 }
 

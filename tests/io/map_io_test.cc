@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -121,7 +123,7 @@ TEST_F(MapIoTest, ANonFiniteSurfacePointIsRefused) {
   const std::string e = test_support::inputErrorOf(
       [&] {
         g.restore(g.logOddsArray(), g.stateArray(), g.slotVoxelArray(), g.covarianceArray(), g.numViewsArray(),
-                  g.viewArray(), points);
+                  g.viewArray(), points, g.confirmedArray(), g.lastMissCameraArray());
       },
       "");
   EXPECT_EQ(e, "map surface voxel 3 has a non-finite surface point");
@@ -160,7 +162,7 @@ TEST_F(MapIoTest, RejectsUnknownVersionAndCorruption) {
   bad[8] = 99;  // version field after the 8-byte magic
   bad[9] = bad[10] = bad[11] = 0;
   spit(stem + ".vmap", bad);
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads versions 1 to 4");
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads versions 1 to 5");
   bad = vmap;
   bad[bad.size() / 2] ^= 0x5a;
   spit(stem + ".vmap", bad);
@@ -197,7 +199,7 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   for (std::int64_t i = 3; i < g.size(); i += 7) g.setLogOdds(i, -1.0f);  // free
   const std::string stem = (dir_ / "offlattice").string();
   saveMap(g, stem);
-  EXPECT_EQ(slurp(stem + ".vmap")[8], 4);
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 5);
   std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(stem + ".ot"));
   auto* tree = dynamic_cast<octomap::OcTree*>(t.get());
   ASSERT_NE(tree, nullptr);
@@ -213,7 +215,7 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
   EXPECT_EQ(leaves, known);
   EXPECT_TRUE(loadMap(stem) == g);
-  // map.octomap_lattice: false keeps the grid at the box corner (saved as version 4 with alignment 1).
+  // map.octomap_lattice: false keeps the grid at the box corner (saved as version 5 with alignment 1).
   MapOptions corner;
   corner.octomap_lattice = false;
   VoxelGrid c(box, corner);
@@ -221,7 +223,7 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   EXPECT_EQ(c.origin(), box.min_m);
   EXPECT_EQ(c.dims(), Eigen::Vector3i(19, 14, 9));  // ceil(9.429 / 0.5), ceil(6.765 / 0.5), ceil(4.26 / 0.5)
   saveMap(c, stem);
-  EXPECT_EQ(slurp(stem + ".vmap")[8], 4);
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 5);
   EXPECT_TRUE(loadMap(stem) == c);
   EXPECT_EQ(loadMap(stem).alignment(), GridAlignment::BoxCorner);
 }
@@ -254,8 +256,8 @@ TEST_F(MapIoTest, ReadsAVersion1Map) {
   for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
   EXPECT_GT(known, 0);
   EXPECT_EQ(g.alignment(), GridAlignment::BoxCorner);  // where its voxels were
-  saveMap(g, stem);  // rewritten as version 4, the same state, still at the box corner
-  EXPECT_EQ(slurp(stem + ".vmap")[8], 4);  // the u32 after the 8-byte magic
+  saveMap(g, stem);  // rewritten as version 5, the same state, still at the box corner
+  EXPECT_EQ(slurp(stem + ".vmap")[8], 5);  // the u32 after the 8-byte magic
   EXPECT_TRUE(loadMap(stem) == g);
   EXPECT_EQ(loadMap(stem).alignment(), GridAlignment::BoxCorner);
   // A version 1 .vmap checks the .ot beside it.
@@ -289,6 +291,86 @@ TEST_F(MapIoTest, AVersion3MapLoadsWithoutNoReturnCounts) {
   const VoxelGrid loaded = loadMap(stem);
   EXPECT_TRUE(loaded == g);
   EXPECT_EQ(loaded.alignment(), GridAlignment::OctoMapLattice);
+}
+
+// Version 5 (docs/model.md 30): the confirmed flags and last-miss cameras come back; a version 4
+// file (the same bytes without them) loads with a voxel confirmed where it is occupied at the
+// upper clamp and no camera; a flag other than 0 or 1, a flag on a voxel that is not occupied, or
+// a camera with one NaN coordinate is refused, named.
+TEST_F(MapIoTest, ConfirmedFlagsAndMissCamerasRoundTripAndOlderMapsDeriveThem) {
+  const std::string stem = (dir_ / "v5").string();
+  VoxelGrid g = state();
+  const float clamp_max = logit(g.options().clamp_max);
+  std::int32_t at_clamp = -1, below = -1, free_slot = -1;  // a slot of each kind
+  for (std::int32_t s = 0; s < g.numSlots(); ++s) {
+    const std::int64_t i = g.slotVoxel(s);
+    if (g.state(i) != VoxelState::Occupied) continue;
+    if (g.logOdds(i) >= clamp_max) {
+      if (at_clamp < 0) at_clamp = s;
+    } else if (below < 0) {
+      below = s;
+    } else if (free_slot < 0) {
+      free_slot = s;
+      g.setLogOdds(i, -1.0f);  // a surface voxel carved since
+      g.clearSurfaceConfirmed(s);
+    }
+  }
+  ASSERT_GE(at_clamp, 0);
+  ASSERT_GE(below, 0);
+  ASSERT_GE(free_slot, 0);
+  g.setSurfaceConfirmed(at_clamp);
+  g.setLastMissCamera(at_clamp, Eigen::Vector3f(1.5f, -2.0f, 7.25f));
+  g.setSurfaceConfirmed(below);  // it reached the clamp before a miss: still confirmed
+  saveMap(g, stem);
+  const VoxelGrid back = loadMap(stem);
+  EXPECT_TRUE(back == g);
+  EXPECT_TRUE(back.surfaceConfirmed(below));
+  EXPECT_EQ(back.lastMissCamera(at_clamp), Eigen::Vector3f(1.5f, -2.0f, 7.25f));
+
+  const std::string v5 = slurp(stem + ".vmap");
+  const std::size_t n = static_cast<std::size_t>(g.numSlots());
+  const std::size_t flags_at = v5.size() - 8 - 13 * n;  // n u8, 3n f32, then the checksum
+  auto signed_ = [](std::string v) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : v) h = (h ^ c) * 1099511628211ull;
+    for (int b = 0; b < 8; ++b) v.push_back(static_cast<char>((h >> (8 * b)) & 0xff));
+    return v;
+  };
+  std::string v4 = v5.substr(0, flags_at);
+  v4[8] = 4;
+  spit(stem + ".vmap", signed_(v4));
+  const VoxelGrid old = loadMap(stem);
+  for (std::int32_t s = 0; s < old.numSlots(); ++s) {
+    const std::int64_t i = old.slotVoxel(s);
+    EXPECT_EQ(old.surfaceConfirmed(s), old.state(i) == VoxelState::Occupied && old.logOdds(i) >= clamp_max) << s;
+    EXPECT_TRUE(old.lastMissCamera(s).array().isNaN().all()) << s;
+  }
+  EXPECT_FALSE(old.surfaceConfirmed(below));
+
+  const std::string body = v5.substr(0, v5.size() - 8);
+  std::string bad = body;
+  bad[flags_at + static_cast<std::size_t>(below)] = 2;
+  spit(stem + ".vmap", signed_(bad));
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(below) +
+                                 " has confirmed flag 2: must be 0, or 1 on an occupied voxel");
+  bad = body;
+  bad[flags_at + static_cast<std::size_t>(free_slot)] = 1;
+  spit(stem + ".vmap", signed_(bad));
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(free_slot) +
+                                 " has confirmed flag 1: must be 0, or 1 on an occupied voxel");
+  bad = body;
+  const float nan = std::nanf("");
+  std::memcpy(&bad[flags_at + n + 12 * static_cast<std::size_t>(at_clamp) + 4], &nan, 4);  // y
+  spit(stem + ".vmap", signed_(bad));
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(at_clamp) +
+                                 " has a last-miss camera that is neither finite nor all NaN (none)");
+  bad = body;
+  const float one = 1.0f;
+  for (int c = 0; c < 3; ++c)
+    std::memcpy(&bad[flags_at + n + 12 * static_cast<std::size_t>(free_slot) + 4 * c], &one, 4);
+  spit(stem + ".vmap", signed_(bad));
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(free_slot) +
+                                 " has a last-miss camera but is not confirmed (only a confirmed voxel has one)");
 }
 
 TEST_F(MapIoTest, RejectsBadNoReturnRuns) {
