@@ -16,6 +16,7 @@
 #include <octomap/OcTree.h>
 
 #include "core/error.h"
+#include "core/map_update.h"
 #include "core/octomap_convert.h"
 #include "core/synthetic.h"
 #include "input_error_test.h"
@@ -371,6 +372,51 @@ TEST_F(MapIoTest, ConfirmedFlagsAndMissCamerasRoundTripAndOlderMapsDeriveThem) {
   spit(stem + ".vmap", signed_(bad));
   EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(free_slot) +
                                  " has a last-miss camera but is not confirmed (only a confirmed voxel has one)");
+}
+
+// The map file holds all the state the update reads (docs/model.md 30: the confirmed flags and
+// last-miss cameras too): frames integrated one per process, the map saved and loaded between
+// them as `vantage integrate` does, give the map of one run. A stray return confirmed by five
+// frames, then rays through it to a wall 8 m behind from places 0.3 m apart (every second one
+// within s = 0.5 m of the last applied miss: withheld, checked), which a loaded map without the
+// cameras would apply.
+TEST_F(MapIoTest, FramesIntegratedAcrossSavesGiveTheMapOfOneRun) {
+  const MapOptions m;
+  Box box;
+  box.min_m = Eigen::Vector3d(-4, -8, 0);
+  box.max_m = Eigen::Vector3d(16, 4, 5);
+  std::vector<PointCloudFrame> frames;
+  PointCloudFrame head_on;
+  head_on.origin_m = {5.25, -5.0, 2.25};
+  head_on.points_m = {Eigen::Vector3f(5.25f, 0.25f, 2.25f)};
+  for (int k = 0; k < 5; ++k) frames.push_back(head_on);
+  for (int k = 0; k < 12; ++k) {
+    PointCloudFrame through;
+    through.origin_m = {7.25 + 0.3 * k, 0.25, 2.25};
+    through.points_m = {Eigen::Vector3f(-2.75f, 0.25f, 2.25f)};
+    frames.push_back(through);
+  }
+  VoxelGrid one(box, m);
+  MapUpdater in_one_run(m, CameraOptions{});
+  const std::string stem = (dir_ / "across").string();
+  saveMap(VoxelGrid(box, m), stem);
+  std::int64_t spaced = 0;
+  for (const PointCloudFrame& f : frames) {
+    in_one_run.integrate(one, f);
+    spaced += in_one_run.lastStats().spaced_misses;
+    VoxelGrid g = loadMap(stem);
+    MapUpdater(m, CameraOptions{}).integrate(g, f);
+    saveMap(g, stem);
+  }
+  // Applied at places 0, 2, 4, ... (0.6 m from the last applied miss), withheld at 1, 3, 5, ...
+  // (0.3 m): six of each, and after six misses (3.476 - 6 x 0.405 > 0) it is still confirmed.
+  EXPECT_EQ(spaced, 6);
+  const Eigen::Vector3i k = one.keyOf(Eigen::Vector3d(5.25, 0.25, 2.25));
+  const std::int32_t s = one.slot(one.index(k.x(), k.y(), k.z()));
+  ASSERT_GE(s, 0);
+  EXPECT_TRUE(one.surfaceConfirmed(s));
+  EXPECT_EQ(one.lastMissCamera(s), Eigen::Vector3f(static_cast<float>(7.25 + 0.3 * 10), 0.25f, 2.25f));
+  EXPECT_TRUE(loadMap(stem) == one);
 }
 
 TEST_F(MapIoTest, RejectsBadNoReturnRuns) {
