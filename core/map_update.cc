@@ -253,7 +253,8 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
     const Eigen::Vector3f ov = v - o;
     const float along = ov.dot(ray_dir);
     if ((ov - along * ray_dir).squaredNorm() >= core_sq) return false;  // clips an edge or corner
-    const bool confirmed = spaced ? grid.surfaceConfirmed(grid.slot(i)) : grid.logOdds(i) >= clamp_max_;
+    const bool confirmed =
+        spaced ? grid.surfaceConfirmed(grid.slot(i)) : grid.logOdds(i) >= clamp_max_;
     if (at_point && confirmed) {  // ... and where it was seen (NaN: not)
       const Eigen::Vector3f op = grid.surfacePoint(grid.slot(i)) - to_frame - o;
       if (!((op - op.dot(ray_dir) * ray_dir).squaredNorm() < core_sq)) return false;

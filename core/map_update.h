@@ -11,8 +11,8 @@
 // mean of the last hits in it; docs/model.md 29) and ends more than
 // MapOptions::protectDistanceM() from it, and a confirmed voxel (it reached the upper clamp and
 // has not been free since) takes at most one miss per voxel size of camera motion
-// (MapOptions::spaced_misses, docs/model.md 30); with protect_surface = false the map equals OctoMap's
-// voxel for voxel. Then every voxel hit in this frame that is occupied gets one pair
+// (MapOptions::spaced_misses, docs/model.md 30); with protect_surface = false the map equals
+// OctoMap's voxel for voxel. Then every voxel hit in this frame that is occupied gets one pair
 // estimate (Eq. 6-12, MODEL 4) per stored view (a single-view covariance when it has none), the
 // current covariance and the estimates are fused by covariance intersection (closed-form seed,
 // Ceres refinement), and the view centre is stored when at least s from the stored ones (K max).

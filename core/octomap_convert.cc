@@ -72,8 +72,9 @@ void occupancyFromOcTree(const octomap::OcTree& tree, VoxelGrid& grid) {
       confirmed[s] = 0;
       cameras[s] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
     }
-  grid.restore(std::move(log_odds), std::move(state), std::move(slot_voxel), std::move(cov), std::move(nv),
-               std::move(views), std::move(pts), std::move(confirmed), std::move(cameras));
+  grid.restore(std::move(log_odds), std::move(state), std::move(slot_voxel), std::move(cov),
+               std::move(nv), std::move(views), std::move(pts), std::move(confirmed),
+               std::move(cameras));
 }
 
 }  // namespace vantage

@@ -144,7 +144,8 @@ bool VoxelGrid::addView(std::int32_t s, const Eigen::Vector3f& c) {
 void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> state,
                         std::vector<std::int64_t> slot_voxel, std::vector<double> covariance,
                         std::vector<std::uint8_t> num_views, std::vector<Eigen::Vector3f> views,
-                        std::vector<Eigen::Vector3f> surface_points, std::vector<std::uint8_t> confirmed,
+                        std::vector<Eigen::Vector3f> surface_points,
+                        std::vector<std::uint8_t> confirmed,
                         std::vector<Eigen::Vector3f> miss_cameras) {
   const std::int64_t n = size();
   const std::size_t slots = slot_voxel.size();
@@ -152,8 +153,8 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
     throw InputError("map data has " + std::to_string(log_odds.size()) + " voxels, expected " +
                      std::to_string(n));
   if (covariance.size() != 6 * slots || num_views.size() != slots ||
-      views.size() != slots * static_cast<std::size_t>(max_views_) || surface_points.size() != slots ||
-      confirmed.size() != slots || miss_cameras.size() != slots)
+      views.size() != slots * static_cast<std::size_t>(max_views_) ||
+      surface_points.size() != slots || confirmed.size() != slots || miss_cameras.size() != slots)
     throw InputError("map surface data is inconsistent with its " + std::to_string(slots) +
                      " surface voxels");
   std::vector<std::int32_t> slot_of(n, -1);
@@ -174,7 +175,8 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
       throw InputError("map surface voxel " + std::to_string(s) +
                        " has a non-finite surface point");
     if (confirmed[s] > 1 ||
-        (confirmed[s] == 1 && state[slot_voxel[s]] != static_cast<std::uint8_t>(VoxelState::Occupied)))
+        (confirmed[s] == 1 &&
+         state[slot_voxel[s]] != static_cast<std::uint8_t>(VoxelState::Occupied)))
       throw InputError("map surface voxel " + std::to_string(s) + " has confirmed flag " +
                        std::to_string(confirmed[s]) + ": must be 0, or 1 on an occupied voxel");
     const Eigen::Vector3f& c_miss = miss_cameras[s];
@@ -182,8 +184,9 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
       throw InputError("map surface voxel " + std::to_string(s) +
                        " has a last-miss camera that is neither finite nor all NaN (none)");
     if (c_miss.allFinite() && confirmed[s] == 0)
-      throw InputError("map surface voxel " + std::to_string(s) +
-                       " has a last-miss camera but is not confirmed (only a confirmed voxel has one)");
+      throw InputError(
+          "map surface voxel " + std::to_string(s) +
+          " has a last-miss camera but is not confirmed (only a confirmed voxel has one)");
     slot_of[slot_voxel[s]] = static_cast<std::int32_t>(s);
   }
   for (std::int64_t i = 0; i < n; ++i)

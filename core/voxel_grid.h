@@ -246,7 +246,8 @@ class VoxelGrid {
 
   // Restores the whole state from raw arrays (serialisation); sizes are checked, InputError (also
   // a confirmed flag not 0 or 1, or set on a voxel that is not occupied, and a last-miss camera
-  // neither finite nor all NaN, or on a voxel that is not confirmed). The no-return counts start at 0 (restoreNoReturnFrames).
+  // neither finite nor all NaN, or on a voxel that is not confirmed). The no-return counts start at
+  // 0 (restoreNoReturnFrames).
   void restore(std::vector<float> log_odds, std::vector<std::uint8_t> state,
                std::vector<std::int64_t> slot_voxel, std::vector<double> covariance,
                std::vector<std::uint8_t> num_views, std::vector<Eigen::Vector3f> views,

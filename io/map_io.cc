@@ -348,7 +348,8 @@ VoxelGrid loadMapFile(const std::string& stem) {
   // Version 5 holds the confirmed flags and last-miss cameras; before it they are derived: a voxel
   // at the upper clamp is confirmed, with no miss yet (checked once the occupancy is known).
   std::vector<std::uint8_t> confirmed;
-  std::vector<Eigen::Vector3f> miss_cameras(ns, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  std::vector<Eigen::Vector3f> miss_cameras(
+      ns, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   if (version >= 5) {
     confirmed.resize(ns);
     r.getArray(confirmed.data(), ns, "the confirmed flags");
@@ -410,7 +411,8 @@ VoxelGrid loadMapFile(const std::string& stem) {
       confirmed.resize(ns);
       for (std::size_t j = 0; j < ns; ++j)
         confirmed[j] = slot_voxel[j] >= 0 && slot_voxel[j] < grid.size() &&
-                       grid.state(slot_voxel[j]) == VoxelState::Occupied && grid.logOdds(slot_voxel[j]) >= clamp_max;
+                       grid.state(slot_voxel[j]) == VoxelState::Occupied &&
+                       grid.logOdds(slot_voxel[j]) >= clamp_max;
     }
     grid.restore(grid.logOddsArray(), grid.stateArray(), std::move(slot_voxel), std::move(cov),
                  std::move(num_views), std::move(views), std::move(points), std::move(confirmed),

@@ -397,7 +397,7 @@ TEST(MapUpdater, AConfirmedVoxelTakesOneMissPerVoxelSizeOfCameraMotion) {
   };
   auto through = [](double x) {
     PointCloudFrame f;
-    f.origin_m = {x, 0.25, 2.25};                           // looking along -x
+    f.origin_m = {x, 0.25, 2.25};                          // looking along -x
     f.points_m = {Eigen::Vector3f(-2.75f, 0.25f, 2.25f)};  // 8 m behind the stray voxel
     return f;
   };

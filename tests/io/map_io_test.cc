@@ -123,8 +123,9 @@ TEST_F(MapIoTest, ANonFiniteSurfacePointIsRefused) {
   points[3] = Eigen::Vector3f(std::nanf(""), 0.0f, 0.0f);
   const std::string e = test_support::inputErrorOf(
       [&] {
-        g.restore(g.logOddsArray(), g.stateArray(), g.slotVoxelArray(), g.covarianceArray(), g.numViewsArray(),
-                  g.viewArray(), points, g.confirmedArray(), g.lastMissCameraArray());
+        g.restore(g.logOddsArray(), g.stateArray(), g.slotVoxelArray(), g.covarianceArray(),
+                  g.numViewsArray(), g.viewArray(), points, g.confirmedArray(),
+                  g.lastMissCameraArray());
       },
       "");
   EXPECT_EQ(e, "map surface voxel 3 has a non-finite surface point");
@@ -163,7 +164,8 @@ TEST_F(MapIoTest, RejectsUnknownVersionAndCorruption) {
   bad[8] = 99;  // version field after the 8-byte magic
   bad[9] = bad[10] = bad[11] = 0;
   spit(stem + ".vmap", bad);
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap has format version 99; this build reads versions 1 to 5");
+  EXPECT_EQ(loadError(stem),
+            "map file " + stem + ".vmap has format version 99; this build reads versions 1 to 5");
   bad = vmap;
   bad[bad.size() / 2] ^= 0x5a;
   spit(stem + ".vmap", bad);
@@ -216,7 +218,8 @@ TEST_F(MapIoTest, OctreeLeavesAreTheGridVoxels) {
   for (std::int64_t i = 0; i < g.size(); ++i) known += g.state(i) != VoxelState::Unknown;
   EXPECT_EQ(leaves, known);
   EXPECT_TRUE(loadMap(stem) == g);
-  // map.octomap_lattice: false keeps the grid at the box corner (saved as version 5 with alignment 1).
+  // map.octomap_lattice: false keeps the grid at the box corner (saved as version 5 with alignment
+  // 1).
   MapOptions corner;
   corner.octomap_lattice = false;
   VoxelGrid c(box, corner);
@@ -343,7 +346,9 @@ TEST_F(MapIoTest, ConfirmedFlagsAndMissCamerasRoundTripAndOlderMapsDeriveThem) {
   const VoxelGrid old = loadMap(stem);
   for (std::int32_t s = 0; s < old.numSlots(); ++s) {
     const std::int64_t i = old.slotVoxel(s);
-    EXPECT_EQ(old.surfaceConfirmed(s), old.state(i) == VoxelState::Occupied && old.logOdds(i) >= clamp_max) << s;
+    EXPECT_EQ(old.surfaceConfirmed(s),
+              old.state(i) == VoxelState::Occupied && old.logOdds(i) >= clamp_max)
+        << s;
     EXPECT_TRUE(old.lastMissCamera(s).array().isNaN().all()) << s;
   }
   EXPECT_FALSE(old.surfaceConfirmed(below));
@@ -352,26 +357,30 @@ TEST_F(MapIoTest, ConfirmedFlagsAndMissCamerasRoundTripAndOlderMapsDeriveThem) {
   std::string bad = body;
   bad[flags_at + static_cast<std::size_t>(below)] = 2;
   spit(stem + ".vmap", signed_(bad));
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(below) +
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " +
+                                 std::to_string(below) +
                                  " has confirmed flag 2: must be 0, or 1 on an occupied voxel");
   bad = body;
   bad[flags_at + static_cast<std::size_t>(free_slot)] = 1;
   spit(stem + ".vmap", signed_(bad));
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(free_slot) +
+  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " +
+                                 std::to_string(free_slot) +
                                  " has confirmed flag 1: must be 0, or 1 on an occupied voxel");
   bad = body;
   const float nan = std::nanf("");
   std::memcpy(&bad[flags_at + n + 12 * static_cast<std::size_t>(at_clamp) + 4], &nan, 4);  // y
   spit(stem + ".vmap", signed_(bad));
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(at_clamp) +
-                                 " has a last-miss camera that is neither finite nor all NaN (none)");
+  EXPECT_EQ(loadError(stem),
+            "map file " + stem + ".vmap: map surface voxel " + std::to_string(at_clamp) +
+                " has a last-miss camera that is neither finite nor all NaN (none)");
   bad = body;
   const float one = 1.0f;
   for (int c = 0; c < 3; ++c)
     std::memcpy(&bad[flags_at + n + 12 * static_cast<std::size_t>(free_slot) + 4 * c], &one, 4);
   spit(stem + ".vmap", signed_(bad));
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " + std::to_string(free_slot) +
-                                 " has a last-miss camera but is not confirmed (only a confirmed voxel has one)");
+  EXPECT_EQ(loadError(stem),
+            "map file " + stem + ".vmap: map surface voxel " + std::to_string(free_slot) +
+                " has a last-miss camera but is not confirmed (only a confirmed voxel has one)");
 }
 
 // The map file holds all the state the update reads (docs/model.md 30: the confirmed flags and
@@ -415,7 +424,8 @@ TEST_F(MapIoTest, FramesIntegratedAcrossSavesGiveTheMapOfOneRun) {
   const std::int32_t s = one.slot(one.index(k.x(), k.y(), k.z()));
   ASSERT_GE(s, 0);
   EXPECT_TRUE(one.surfaceConfirmed(s));
-  EXPECT_EQ(one.lastMissCamera(s), Eigen::Vector3f(static_cast<float>(7.25 + 0.3 * 10), 0.25f, 2.25f));
+  EXPECT_EQ(one.lastMissCamera(s),
+            Eigen::Vector3f(static_cast<float>(7.25 + 0.3 * 10), 0.25f, 2.25f));
   EXPECT_TRUE(loadMap(stem) == one);
 }
 
