@@ -354,19 +354,19 @@ TEST_F(MapIoTest, ConfirmedFlagsAndMissCamerasRoundTripAndOlderMapsDeriveThem) {
   EXPECT_FALSE(old.surfaceConfirmed(below));
 
   const std::string body = v5.substr(0, v5.size() - 8);
+  auto flagError = [&](std::int32_t slot, char flag) {
+    std::string with_flag = body;
+    with_flag[flags_at + static_cast<std::size_t>(slot)] = flag;
+    spit(stem + ".vmap", signed_(with_flag));
+    return loadError(stem);
+  };
+  const std::string flag_rule = ": must be 0, or 1 on an occupied voxel";
+  EXPECT_EQ(flagError(below, 2), "map file " + stem + ".vmap: map surface voxel " +
+                                     std::to_string(below) + " has confirmed flag 2" + flag_rule);
+  EXPECT_EQ(flagError(free_slot, 1), "map file " + stem + ".vmap: map surface voxel " +
+                                         std::to_string(free_slot) + " has confirmed flag 1" +
+                                         flag_rule);
   std::string bad = body;
-  bad[flags_at + static_cast<std::size_t>(below)] = 2;
-  spit(stem + ".vmap", signed_(bad));
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " +
-                                 std::to_string(below) +
-                                 " has confirmed flag 2: must be 0, or 1 on an occupied voxel");
-  bad = body;
-  bad[flags_at + static_cast<std::size_t>(free_slot)] = 1;
-  spit(stem + ".vmap", signed_(bad));
-  EXPECT_EQ(loadError(stem), "map file " + stem + ".vmap: map surface voxel " +
-                                 std::to_string(free_slot) +
-                                 " has confirmed flag 1: must be 0, or 1 on an occupied voxel");
-  bad = body;
   const float nan = std::nanf("");
   std::memcpy(&bad[flags_at + n + 12 * static_cast<std::size_t>(at_clamp) + 4], &nan, 4);  // y
   spit(stem + ".vmap", signed_(bad));
