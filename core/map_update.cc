@@ -247,16 +247,16 @@ void MapUpdater::integratePoints(VoxelGrid& grid, const Eigen::Vector3d& origin_
   Eigen::Vector3f ray_end = o, ray_dir = Eigen::Vector3f::Zero();
   bool ray_has_end = false;
   auto carves = [&](std::int64_t i, int kx, int ky, int kz) {
-    if (grid.slot(i) < 0 || grid.state(i) != VoxelState::Occupied) return true;
+    const std::int32_t slot = grid.slot(i);
+    if (slot < 0 || grid.state(i) != VoxelState::Occupied) return true;
     const Eigen::Vector3f v(static_cast<float>(f.keyToCoord(kx)), static_cast<float>(f.keyToCoord(ky)),
                             static_cast<float>(f.keyToCoord(kz)));
     const Eigen::Vector3f ov = v - o;
     const float along = ov.dot(ray_dir);
     if ((ov - along * ray_dir).squaredNorm() >= core_sq) return false;  // clips an edge or corner
-    const bool confirmed =
-        spaced ? grid.surfaceConfirmed(grid.slot(i)) : grid.logOdds(i) >= clamp_max_;
+    const bool confirmed = spaced ? grid.surfaceConfirmed(slot) : grid.logOdds(i) >= clamp_max_;
     if (at_point && confirmed) {  // ... and where it was seen (NaN: not)
-      const Eigen::Vector3f op = grid.surfacePoint(grid.slot(i)) - to_frame - o;
+      const Eigen::Vector3f op = grid.surfacePoint(slot) - to_frame - o;
       if (!((op - op.dot(ray_dir) * ray_dir).squaredNorm() < core_sq)) return false;
     }
     return !ray_has_end || (ray_end - v).squaredNorm() > far_sq;         // the same surface, grazed

@@ -1,7 +1,6 @@
 #include "core/octomap_convert.h"
 
 #include <cmath>
-#include <limits>
 
 #include "core/check.h"
 #include "core/error.h"
@@ -70,7 +69,7 @@ void occupancyFromOcTree(const octomap::OcTree& tree, VoxelGrid& grid) {
   for (std::size_t s = 0; s < confirmed.size(); ++s)
     if (state[slot_voxel[s]] != static_cast<std::uint8_t>(VoxelState::Occupied)) {
       confirmed[s] = 0;
-      cameras[s] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+      cameras[s] = VoxelGrid::noMissCamera();
     }
   grid.restore(std::move(log_odds), std::move(state), std::move(slot_voxel), std::move(cov),
                std::move(nv), std::move(views), std::move(pts), std::move(confirmed),

@@ -113,7 +113,7 @@ std::int32_t VoxelGrid::ensureSlot(std::int64_t i) {
   views_.resize(views_.size() + max_views_, Eigen::Vector3f::Zero());
   surface_point_.push_back(center(i).cast<float>());
   confirmed_.push_back(0);
-  miss_camera_.push_back(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  miss_camera_.push_back(noMissCamera());
   return s;
 }
 
@@ -130,7 +130,7 @@ void VoxelGrid::setCovariance(std::int32_t s, const Eigen::Matrix3d& c) {
 
 void VoxelGrid::clearSurfaceConfirmed(std::int32_t s) {
   confirmed_[s] = 0;
-  miss_camera_[s] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  miss_camera_[s] = noMissCamera();
 }
 
 bool VoxelGrid::addView(std::int32_t s, const Eigen::Vector3f& c) {
@@ -180,7 +180,7 @@ void VoxelGrid::restore(std::vector<float> log_odds, std::vector<std::uint8_t> s
       throw InputError("map surface voxel " + std::to_string(s) + " has confirmed flag " +
                        std::to_string(confirmed[s]) + ": must be 0, or 1 on an occupied voxel");
     const Eigen::Vector3f& c_miss = miss_cameras[s];
-    if (!c_miss.allFinite() && !c_miss.array().isNaN().all())
+    if (!c_miss.allFinite() && !isNoMissCamera(c_miss))
       throw InputError("map surface voxel " + std::to_string(s) +
                        " has a last-miss camera that is neither finite nor all NaN (none)");
     if (c_miss.allFinite() && confirmed[s] == 0)
@@ -222,7 +222,7 @@ namespace {
 bool sameCameras(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t k = 0; k < a.size(); ++k) {
-    const bool none_a = a[k].array().isNaN().all(), none_b = b[k].array().isNaN().all();
+    const bool none_a = VoxelGrid::isNoMissCamera(a[k]), none_b = VoxelGrid::isNoMissCamera(b[k]);
     if (none_a != none_b || (!none_a && a[k] != b[k])) return false;
   }
   return true;

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -193,6 +194,11 @@ class VoxelGrid {
   // The camera centre of the last miss applied to a confirmed voxel since it was confirmed
   // (world; NaN: none).
   const Eigen::Vector3f& lastMissCamera(std::int32_t s) const { return miss_camera_[s]; }
+  // The last-miss camera of a voxel that has none (all NaN), and the test for it.
+  static Eigen::Vector3f noMissCamera() {
+    return Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  }
+  static bool isNoMissCamera(const Eigen::Vector3f& c) { return c.array().isNaN().all(); }
 
   // --- mutation (used by the map update; kept small and explicit) ---
   void setLogOdds(std::int64_t i, float l);  // updates state from the threshold

@@ -12,7 +12,6 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <limits>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -348,8 +347,7 @@ VoxelGrid loadMapFile(const std::string& stem) {
   // Version 5 holds the confirmed flags and last-miss cameras; before it they are derived: a voxel
   // at the upper clamp is confirmed, with no miss yet (checked once the occupancy is known).
   std::vector<std::uint8_t> confirmed;
-  std::vector<Eigen::Vector3f> miss_cameras(
-      ns, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  std::vector<Eigen::Vector3f> miss_cameras(ns, VoxelGrid::noMissCamera());
   if (version >= 5) {
     confirmed.resize(ns);
     r.getArray(confirmed.data(), ns, "the confirmed flags");
