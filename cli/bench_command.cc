@@ -175,7 +175,7 @@ Command addBenchCommand(CLI::App& app) {
               const std::string dir = "/tmp/vantage-bench-" + std::to_string(::getpid());
               const SimulationOutcome o = runSimulation(c, s, dir, 0, false, "", {}, false);  // no report.html
               std::vector<double> d, frames, setup, hull, scoring, paths, gains, ranking, exhaustive, gaps;
-              int compared = 0, same = 0, rechecked = 0;
+              int compared = 0, same = 0, rechecked = 0, hulls_reused = 0;
               for (const auto& v : o.result.views) {
                 d.push_back(v.decision_wall_s * 1e3);
                 frames.push_back(v.predicted_frames);
@@ -186,6 +186,7 @@ Command addBenchCommand(CLI::App& app) {
                 gains.push_back(v.timing.gain_cpu_s * 1e3);
                 ranking.push_back(v.timing.rank_s * 1e3);
                 rechecked += v.timing.rechecked;
+                hulls_reused += v.timing.hull_reused ? 1 : 0;
                 // The exhaustive decision: the same setup and hull, the exhaustive scoring.
                 exhaustive.push_back((v.decision_wall_s - v.timing.score_s + v.timing.exhaustive_score_s) * 1e3);
                 if (v.timing.exhaustive_compared) {
@@ -210,6 +211,8 @@ Command addBenchCommand(CLI::App& app) {
                 // summed over the threads).
                 out["decision_setup_ms_median"] = io::percentile(setup, 50.0);
                 out["decision_hull_ms_median"] = io::percentile(hull, 50.0);
+                out["decision_hulls_reused"] =
+                    hulls_reused;  // the map's boundary as at the last decision
                 out["decision_scoring_ms_median"] = io::percentile(scoring, 50.0);
                 out["decision_paths_cpu_ms_median"] = io::percentile(paths, 50.0);
                 out["decision_gain_cpu_ms_median"] = io::percentile(gains, 50.0);

@@ -18,6 +18,11 @@ struct HullOptions {
   // corner on the ground); the raw wrap does not self-intersect.
   double refine_tolerance_m = 0.2;
 
+  // Every field (HullCache reuses a hull only for equal options).
+  bool operator==(const HullOptions& o) const {
+    return offset_m == o.offset_m && alpha_m == o.alpha_m &&
+           refine_tolerance_m == o.refine_tolerance_m;
+  }
   void validate() const {
     requirePositive("hull.offset_m", offset_m);
     requireAtMost("hull.offset_m", offset_m, 1000.0, "m (1 km)");

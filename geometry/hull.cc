@@ -212,10 +212,10 @@ std::vector<Eigen::Vector3d> boundaryNonFreeCentres(const VoxelGrid& grid) {
   return points;
 }
 
-Hull buildHull(const VoxelGrid& grid, const HullOptions& options) {
-  options.validate();
-  Hull hull;
-  hull.input_points = boundaryNonFreeCentres(grid);
+namespace {
+
+// buildHull of the boundary points already in hull.input_points (options validated).
+void wrapPoints(const VoxelGrid& grid, const HullOptions& options, Hull& hull) {
   if (hull.input_points.empty())
     throw InputError("hull: the map over box " + formatValue(grid.box().min_m) + " .. " +
                      formatValue(grid.box().max_m) +
@@ -247,7 +247,30 @@ Hull buildHull(const VoxelGrid& grid, const HullOptions& options) {
     if (k == 3) hull.triangles.push_back(t);
   }
   if (options.refine_tolerance_m > 0) refine(points, options.offset_m, options.refine_tolerance_m, hull);
+}
+
+}  // namespace
+
+Hull buildHull(const VoxelGrid& grid, const HullOptions& options) {
+  options.validate();
+  Hull hull;
+  hull.input_points = boundaryNonFreeCentres(grid);
+  wrapPoints(grid, options, hull);
   return hull;
+}
+
+const Hull& HullCache::build(const VoxelGrid& grid, const HullOptions& options) {
+  options.validate();
+  std::vector<Eigen::Vector3d> points = boundaryNonFreeCentres(grid);
+  reused_ = valid_ && options == options_ && points == hull_.input_points;
+  if (reused_) return hull_;
+  valid_ = false;  // until the wrap below has succeeded
+  hull_ = Hull{};
+  hull_.input_points = std::move(points);
+  wrapPoints(grid, options, hull_);
+  options_ = options;
+  valid_ = true;
+  return hull_;
 }
 
 bool hullSelfIntersects(const Hull& hull) {

@@ -32,6 +32,24 @@ std::vector<Eigen::Vector3d> boundaryNonFreeCentres(const VoxelGrid& grid);
 // PlanningError if the wrap comes out empty.
 Hull buildHull(const VoxelGrid& grid, const HullOptions& options);
 
+// buildHull with a memory of the last hull: when the boundary points and the options are those
+// of the last call, the last hull is returned without a wrap. alpha_wrap_3 and the refinement
+// are deterministic functions of the points (in order) and the options, so the result is the
+// hull buildHull would build. Points change whenever a voxel of the boundary changes between
+// free and non-free; a flight that changes no voxel's state (a short hop that sees nothing new)
+// leaves them as they were. Not thread-safe: one caller at a time.
+class HullCache {
+ public:
+  const Hull& build(const VoxelGrid& grid, const HullOptions& options);
+  // Whether the last build() returned the kept hull (no wrap).
+  bool lastReused() const { return reused_; }
+
+ private:
+  bool valid_ = false, reused_ = false;
+  HullOptions options_;
+  Hull hull_;
+};
+
 // True when two non-adjacent triangles of the hull intersect (CGAL), for tests and diagnostics.
 bool hullSelfIntersects(const Hull& hull);
 

@@ -196,6 +196,7 @@ struct Explorer::Impl {
   MapUpdater updater;
   std::unique_ptr<GainModel> gain_model;
   std::mt19937_64 rng;
+  geometry::HullCache hull_cache;           // used by one decision's wrap at a time
   std::vector<Eigen::Vector2d> geofence_m;  // empty: the planning rectangle
   Eigen::Vector2d axis_xy;
   double pitch_rad;
@@ -584,12 +585,13 @@ struct Explorer::Impl {
     // The hull reads the map only: with more than one thread it is wrapped on a second one while
     // this one builds the clearance field and plans the return (which read the map only too).
     struct Wrapped {
-      geometry::Hull hull;
+      const geometry::Hull* hull = nullptr;  // in hull_cache
+      bool reused = false;
       double wall_s = 0;
     };
     auto wrap = [this] {
       const auto start = std::chrono::steady_clock::now();
-      Wrapped w{geometry::buildHull(grid, config.hull), 0.0};
+      Wrapped w{&hull_cache.build(grid, config.hull), hull_cache.lastReused(), 0.0};
       w.wall_s = wallSince(start);
       return w;
     };
@@ -632,8 +634,9 @@ struct Explorer::Impl {
     d.timing.setup_s = wallSince(t0);
     try {
       const Wrapped wrapped = hull_job.valid() ? hull_job.get() : wrap();
-      const geometry::Hull& hull = wrapped.hull;
+      const geometry::Hull& hull = *wrapped.hull;
       d.timing.hull_s = wrapped.wall_s;
+      d.timing.hull_reused = wrapped.reused;
       const auto samples = geometry::sampleCandidates(hull, d.routes->field(), d.routes->area(), mo.box,
                                                       config.candidates, config.camera, rng);
       d.sampled = static_cast<int>(samples.size());

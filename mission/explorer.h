@@ -43,6 +43,8 @@ const char* returnTriggerName(ReturnTrigger trigger);
 struct DecisionTiming {
   double setup_s = 0;       // clearance field and planner, the return from the vehicle, the free-space fields
   double hull_s = 0;        // the alpha wrap (on a second thread beside the setup when there is one)
+  bool hull_reused =
+      false;  // the last decision's hull: its boundary points were the same (geometry::HullCache)
   double score_s = 0;       // the parallel scoring of every candidate (wall)
   double paths_cpu_s = 0;   // of which planning paths and returns (CPU over the threads)
   double gain_cpu_s = 0;    // of which the predicted frames' gains (CPU over the threads)

@@ -164,5 +164,45 @@ TEST(Hull, BadOptionsAreConfigErrors) {
   EXPECT_THROW(buildHull(g, options), ConfigError);
 }
 
+void expectSameHull(const Hull& a, const Hull& b) {
+  EXPECT_EQ(a.input_points, b.input_points);
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.triangles, b.triangles);
+}
+
+TEST(HullCache, GivesBuildHullsHullAndWrapsAgainOnlyWhenItsInputChanged) {
+  // A 3 x 3 x 3 occupied block in free space, and the same block with one more voxel on its side.
+  const Box box = makeBox(0, 0, 0, 5, 5, 5);
+  auto block = [](const Eigen::Vector3d& c) {
+    return (c.array() > 1.0).all() && (c.array() < 2.5).all() ? 2 : 1;
+  };
+  const VoxelGrid g = makeMap(box, block);
+  const VoxelGrid bumped = makeMap(box, [&](const Eigen::Vector3d& c) {
+    return (c - Eigen::Vector3d(2.75, 1.75, 1.75)).norm() < 0.1 ? 2 : block(c);
+  });
+  const VoxelGrid empty = makeMap(box, [](const Eigen::Vector3d&) { return 1; });
+  HullCache cache;
+  expectSameHull(cache.build(g, HullOptions{}), buildHull(g, HullOptions{}));
+  EXPECT_FALSE(cache.lastReused());
+  const Hull* kept = &cache.build(g, HullOptions{});  // the same map: no wrap
+  EXPECT_TRUE(cache.lastReused());
+  expectSameHull(*kept, buildHull(g, HullOptions{}));
+  expectSameHull(cache.build(bumped, HullOptions{}),
+                 buildHull(bumped, HullOptions{}));  // one voxel more
+  EXPECT_FALSE(cache.lastReused());
+  // 26 points again, other ones: the bump in, the face voxel it covers out.
+  EXPECT_EQ(cache.build(bumped, HullOptions{}).input_points.size(), 26u);
+  EXPECT_TRUE(cache.lastReused());
+  HullOptions closer;
+  closer.offset_m = 3.0;
+  closer.alpha_m = 1.5;
+  expectSameHull(cache.build(bumped, closer), buildHull(bumped, closer));  // other options
+  EXPECT_FALSE(cache.lastReused());
+  // A failed build keeps nothing: the next one wraps.
+  EXPECT_THROW(cache.build(empty, closer), InputError);
+  expectSameHull(cache.build(bumped, closer), buildHull(bumped, closer));
+  EXPECT_FALSE(cache.lastReused());
+}
+
 }  // namespace
 }  // namespace vantage::geometry
