@@ -115,6 +115,11 @@ TEST(Cli, BenchDecidesInTheBoxItIsGiven) {
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("\"decisions\": 1,"), std::string::npos);
+  // The README's decision figures; one decision has no decision before it whose hull it could keep.
+  for (const char* key : {"\"decision_ms_p90\"", "\"decision_ms_median_exhaustive\"", "\"decision_same_choice_frac\"",
+                          "\"decision_setup_ms_median\"", "\"decision_hull_ms_median\"",
+                          "\"decision_scoring_ms_median\"", "\"decision_hulls_reused\": 0,"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
 }
 
 TEST(Cli, BenchRefusesABadBoxBeforeMeasuring) {
