@@ -41,13 +41,20 @@ struct GainOptions {
   // frame and ray of every candidate; "screened" first a screen of every candidate (the rays of
   // every screen_ray_stride-th row and column, the frames every screen_frame_stride spacings),
   // then exactly the screen_recheck best by screened utility and the screen_recheck_gain
-  // largest screened gains; only an exact gain can be chosen. "checked": screened, and every
+  // largest screened gains (and those that could hold I_max, below); only an exact gain can be
+  // chosen. "checked": screened, and every
   // decision also scored exhaustively, timed apart, to compare the choices (`vantage bench`).
   std::string evaluation = "screened";
   int screen_ray_stride = 2;  // (at most rays_per_axis: a larger one acts as rays_per_axis)
   int screen_frame_stride = 2;
   int screen_recheck = 12;
   int screen_recheck_gain = 3;
+  // screened: after those re-checks, I_max is sought among the rest (docs/model.md 23, 2026-12-25):
+  // every candidate whose screened gain, times the largest exact-to-screened ratio of the
+  // re-checked contenders (screened gain at least half the largest) and 1 + screen_imax_margin,
+  // exceeds the largest exact gain is re-checked too, until none is left.
+  bool screen_imax_search = true;
+  double screen_imax_margin = 0.1;
   double proximity_max_distance_m = 2.0;       // proximity count: unknown voxels this close count
   // No-return evidence (docs/model.md 27): the paper's gain expects nothing of an unknown voxel
   // that the no-return rays of at least this many frames crossed within range (nothing was there
@@ -84,6 +91,7 @@ struct GainOptions {
     requireRange("gain.screen_frame_stride", screen_frame_stride, 1, 1000);
     requireRange("gain.screen_recheck", screen_recheck, 1, 100000);
     requireRange("gain.screen_recheck_gain", screen_recheck_gain, 0, 100000);
+    requireRange("gain.screen_imax_margin", screen_imax_margin, 0.0, 100.0);
     requirePositive("gain.proximity_max_distance_m", proximity_max_distance_m);
     requireRange("gain.no_return_frames", no_return_frames, 0, 255);
     requireAtMost("gain.proximity_max_distance_m", proximity_max_distance_m, 1000.0, "m (1 km)");
@@ -116,6 +124,12 @@ struct GainOptions {
     v("screen_recheck", screen_recheck, "screened: candidates re-checked exactly, best screened utility first");
     v("screen_recheck_gain", screen_recheck_gain,
       "screened: also re-checked exactly, the largest screened gains (they set I_max)");
+    v("screen_imax_search", screen_imax_search,
+      "screened: then also re-check every other candidate that could hold I_max (docs/model.md "
+      "23)");
+    v("screen_imax_margin", screen_imax_margin,
+      "screened: that search's margin on the largest exact-to-screened gain ratio seen (0.1: 10 "
+      "%)");
     v("gain_scale", gain_scale,
       "s in U = s I - cost with balance gain_scale; 0.3 matched the paper's turn balance on the bundled scenes (docs/model.md)");
     v("proximity_max_distance_m", proximity_max_distance_m,

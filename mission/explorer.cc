@@ -27,6 +27,7 @@
 #include "geometry/hull.h"
 #include "geometry/path_planner.h"
 #include "mission/routing.h"
+#include "mission/screening.h"
 #include "mission/time_model.h"
 #include "mission/timeline.h"
 
@@ -415,8 +416,9 @@ struct Explorer::Impl {
   // Scores all candidates in parallel: path, return guarantee, cost, gain, utility (rank). With
   // gain.evaluation "exhaustive" every valid candidate's gain is exact; with "screened" (docs/
   // model.md 23) every valid candidate is screened, the screen_recheck best by screened utility
-  // and the screen_recheck_gain largest screened gains are evaluated exactly, and only those can
-  // be chosen; the others keep the screen's estimate scaled to the exact ones.
+  // and the screen_recheck_gain largest screened gains are evaluated exactly, then those that
+  // could still hold I_max (GainOptions::screen_imax_search), and only those can be chosen; the
+  // others keep the screen's estimate scaled to the exact ones.
   void score(std::vector<Scored>& cands, const MapRouter& routes, const Router::Return& back,
              bool time_cost_active, const WeightRamp& ramp, bool screened, std::vector<Worker>& workers,
              DecisionTiming& timing) {
@@ -458,11 +460,30 @@ struct Explorer::Impl {
       std::stable_sort(recheck.begin(), recheck.end(), [&](int a, int b) { return cands[a].frames > cands[b].frames; });
       std::vector<double> screen_gain(static_cast<std::size_t>(n), 0.0);
       for (int i = 0; i < n; ++i) screen_gain[static_cast<std::size_t>(i)] = cands[static_cast<std::size_t>(i)].gain;
-      forEach(recheck, workers, [&](Worker& w, int i) {
-        Scored& c = cands[static_cast<std::size_t>(i)];
-        c.gain = pathGain(c, w, false);
-        c.gain_exact = true;
-      });
+      auto recheckExactly = [&](const std::vector<int>& which) {
+        forEach(which, workers, [&](Worker& w, int i) {
+          Scored& c = cands[static_cast<std::size_t>(i)];
+          c.gain = pathGain(c, w, false);
+          c.gain_exact = true;
+        });
+      };
+      recheckExactly(recheck);
+      // I_max from an exact gain (docs/model.md 23): the screen's order among the largest gains
+      // is the least sure, so every candidate that could still hold I_max, by the screen's
+      // error seen on the re-checked contenders, is re-checked too.
+      if (config.gain.screen_imax_search) {
+        std::vector<double> exact(static_cast<std::size_t>(n), 0.0);
+        for (;;) {
+          for (int i : recheck)
+            exact[static_cast<std::size_t>(i)] = cands[static_cast<std::size_t>(i)].gain;
+          const std::vector<int> more =
+              imaxContenders(order, screen_gain, exact, pick, config.gain.screen_imax_margin);
+          if (more.empty()) break;
+          for (int i : more) pick[static_cast<std::size_t>(i)] = 1;
+          recheckExactly(more);
+          recheck.insert(recheck.end(), more.begin(), more.end());
+        }
+      }
       // The others' estimate: the screen times the ratio of exact to screened gains over the
       // re-checked candidates (for the ranking's display and the explored test only).
       double exact_sum = 0, screen_sum = 0;

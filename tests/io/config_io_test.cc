@@ -251,7 +251,7 @@ std::string oneKey(const std::string& path, const std::string& value) {
 
 TEST(ConfigIo, EveryNumericOptionRefusesNonFiniteAndAbsurdValuesWithItsLine) {
   const auto fields = numericFields();
-  ASSERT_EQ(fields.size(), 68u);  // a new option joins this test by itself; update the count
+  ASSERT_EQ(fields.size(), 69u);  // a new option joins this test by itself; update the count
   for (const auto& [path, type] : fields) {
     for (const char* v : {".inf", "-.inf", ".nan", "1e308", "-1e308", "1e15", "-1e15"}) {
       const std::string value = type == 'v' ? std::string("[") + v + ", " + v + ", " + v + "]" : v;

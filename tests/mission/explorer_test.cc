@@ -353,7 +353,8 @@ TEST(Explorer, AScreenThatRechecksEveryCandidateIsTheExhaustiveDecision) {
 // largest screened gains: 12 to 15 of them) carry their exact gain, the same as the exhaustive
 // decision's for the same candidate, and come first; the others carry the screen's estimate.
 TEST(Explorer, TheScreenedDecisionChoosesAmongExactGains) {
-  const Config c = smallConfig();
+  Config c = smallConfig();
+  c.gain.screen_imax_search = false;  // the fixed re-checks alone (the search: the test below)
   const Decision all = decisionWith(c, "exhaustive", 1);
   const Decision screened = decisionWith(c, "screened", c.gain.screen_recheck);
   ASSERT_EQ(screened.status, DecisionStatus::Ok) << screened.message;
@@ -373,6 +374,42 @@ TEST(Explorer, TheScreenedDecisionChoosesAmongExactGains) {
   }
   // On this state the screen picks the exhaustive choice.
   EXPECT_EQ(screened.ranked[0].pose.position_m, all.ranked[0].pose.position_m);
+}
+
+// With the search for I_max (the default) the exact candidates are the fixed re-checks and
+// more, each with its exhaustive gain, and the largest of them is the exhaustive I_max.
+TEST(Explorer, TheSearchForImaxAddsExactGainsUpToTheLargest) {
+  Config c = smallConfig();
+  const Decision all = decisionWith(c, "exhaustive", 1);
+  c.gain.screen_imax_search = false;
+  const Decision fixed = decisionWith(c, "screened", c.gain.screen_recheck);
+  c.gain.screen_imax_search = true;
+  const Decision searched = decisionWith(c, "screened", c.gain.screen_recheck);
+  ASSERT_EQ(searched.status, DecisionStatus::Ok) << searched.message;
+  auto exactOf = [](const Decision& d) {
+    std::vector<RankedCandidate> out;
+    for (const auto& r : d.ranked)
+      if (r.gain_exact) out.push_back(r);
+    return out;
+  };
+  const auto e_fixed = exactOf(fixed), e_searched = exactOf(searched);
+  EXPECT_GE(e_searched.size(), e_fixed.size());
+  for (const auto& f : e_fixed)
+    EXPECT_TRUE(std::any_of(e_searched.begin(), e_searched.end(), [&](const RankedCandidate& r) {
+      return r.pose.position_m == f.pose.position_m;
+    }));
+  double imax_all = 0, imax_searched = 0;
+  for (const auto& r : all.ranked) imax_all = std::max(imax_all, r.gain);
+  for (const auto& r : e_searched) {
+    imax_searched = std::max(imax_searched, r.gain);
+    const auto same = std::find_if(
+        all.ranked.begin(), all.ranked.end(),
+        [&](const RankedCandidate& a) { return a.pose.position_m == r.pose.position_m; });
+    ASSERT_NE(same, all.ranked.end());
+    EXPECT_EQ(r.gain, same->gain);
+  }
+  EXPECT_EQ(imax_searched, imax_all);
+  EXPECT_EQ(searched.ranked[0].pose.position_m, all.ranked[0].pose.position_m);
 }
 
 // gain.evaluation checked flies the screened mission (the exhaustive shadow changes nothing) and
