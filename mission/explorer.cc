@@ -605,15 +605,24 @@ struct Explorer::Impl {
     auto t0 = std::chrono::steady_clock::now();
     // The hull reads the map only: with more than one thread it is wrapped on a second one while
     // this one builds the clearance field and plans the return (which read the map only too).
+    // The gain's free-space fields (read only too) are computed once, by whichever of the two
+    // is done first, for the scoring threads to share. Declared before the hull's job, so that
+    // they outlive it on every return.
+    std::vector<Worker> workers(static_cast<std::size_t>(std::max(1, threads)));
+    std::once_flag prepared;
+    auto prepare = [&] {
+      std::call_once(prepared, [&] { gain_model->prepare(grid, workers[0].scratch); });
+    };
     struct Wrapped {
       const geometry::Hull* hull = nullptr;  // in hull_cache
       bool reused = false;
       double wall_s = 0;
     };
-    auto wrap = [this] {
+    auto wrap = [this, &prepare] {
       const auto start = std::chrono::steady_clock::now();
       Wrapped w{&hull_cache.build(grid, config.hull), hull_cache.lastReused(), 0.0};
       w.wall_s = wallSince(start);
+      prepare();
       return w;
     };
     std::future<Wrapped> hull_job;
@@ -647,10 +656,7 @@ struct Explorer::Impl {
     if (latched) d.t_critical = std::min(d.t_critical, t_latched_s);  // the ramp starts there
     d.time_cost_active = mo.time_cost && latched;
     const WeightRamp ramp = weightRamp(config.cost, d.t_critical, mo.time_limit_s, mo.reserve_s);
-    // The scoring threads' state; the gain's free-space fields are computed here, once, while
-    // the hull is being wrapped, and shared with the other threads.
-    std::vector<Worker> workers(static_cast<std::size_t>(std::max(1, threads)));
-    gain_model->prepare(grid, workers[0].scratch);
+    prepare();  // here, or already (or now) by the hull's thread
     for (std::size_t k = 1; k < workers.size(); ++k) workers[k].scratch.shareOctantFields(workers[0].scratch);
     d.timing.setup_s = wallSince(t0);
     try {
