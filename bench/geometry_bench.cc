@@ -74,6 +74,20 @@ BENCHMARK(BM_HullRebuild)
     ->ArgNames({"refine_cm", "large"})
     ->Unit(benchmark::kMillisecond);
 
+// A decision whose map boundary did not change: the boundary points and their comparison with
+// the kept hull's, no wrap (geometry::HullCache).
+void BM_HullCacheHit(benchmark::State& state) {
+  const VoxelGrid& g = state.range(0) == 1 ? largeMap() : halfExploredMap();
+  HullCache cache;
+  cache.build(g, HullOptions{});
+  for (auto _ : state) {
+    const Hull& hull = cache.build(g, HullOptions{});
+    benchmark::DoNotOptimize(hull.triangles.data());
+  }
+  state.counters["reused"] = cache.lastReused() ? 1 : 0;
+}
+BENCHMARK(BM_HullCacheHit)->Arg(0)->Arg(1)->ArgName("large")->Unit(benchmark::kMillisecond);
+
 void BM_ClearanceField(benchmark::State& state) {
   const VoxelGrid& g = state.range(0) == 1 ? largeMap() : halfExploredMap();
   for (auto _ : state) {
