@@ -2,6 +2,7 @@
 // Runs the vantage binary as an operator would, for the tests of tests/cli/.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -18,8 +19,10 @@ struct Outcome {
 inline Outcome runVantage(const std::string& args, const std::string& stdin_text,
                           bool with_stderr = true) {
   std::string cmd = std::string(VANTAGE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  // The input file is this process's own (ctest runs test programs side by side), removed after.
+  const std::string input =
+      testing::TempDir() + "/vantage_stdin_" + std::to_string(::getpid()) + ".txt";
   if (!stdin_text.empty()) {
-    const std::string input = testing::TempDir() + "/vantage_stdin.txt";
     std::ofstream(input) << stdin_text;
     cmd += " < " + input;
   } else {
@@ -30,6 +33,7 @@ inline Outcome runVantage(const std::string& args, const std::string& stdin_text
   std::array<char, 4096> buf{};
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
   const int status = pclose(pipe);
+  if (!stdin_text.empty()) std::remove(input.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
