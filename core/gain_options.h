@@ -52,7 +52,8 @@ struct GainOptions {
   // screened: after those re-checks, I_max is sought among the rest (docs/model.md 23, 2026-12-25):
   // every candidate whose screened gain, times the largest exact-to-screened ratio of the
   // re-checked contenders (screened gain at least half the largest) and 1 + screen_imax_margin,
-  // exceeds the largest exact gain is re-checked too, until none is left.
+  // exceeds the largest exact gain is re-checked too, until none is left (not with balance
+  // gain_scale, whose utilities do not depend on I_max).
   bool screen_imax_search = true;
   double screen_imax_margin = 0.1;
   double proximity_max_distance_m = 2.0;       // proximity count: unknown voxels this close count

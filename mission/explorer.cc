@@ -470,8 +470,10 @@ struct Explorer::Impl {
       recheckExactly(recheck);
       // I_max from an exact gain (docs/model.md 23): the screen's order among the largest gains
       // is the least sure, so every candidate that could still hold I_max, by the screen's
-      // error seen on the re-checked contenders, is re-checked too.
-      if (config.gain.screen_imax_search) {
+      // error seen on the re-checked contenders, is re-checked too. (With balance gain_scale no
+      // utility depends on I_max.)
+      if (config.gain.screen_imax_search &&
+          (gain_model->isBaseline() || config.gain.balance != "gain_scale")) {
         std::vector<double> exact(static_cast<std::size_t>(n), 0.0);
         for (;;) {
           for (int i : recheck)

@@ -410,6 +410,17 @@ TEST(Explorer, TheSearchForImaxAddsExactGainsUpToTheLargest) {
   }
   EXPECT_EQ(imax_searched, imax_all);
   EXPECT_EQ(searched.ranked[0].pose.position_m, all.ranked[0].pose.position_m);
+  // A margin of 100 (the screen trusted to a factor of 101) sends more candidates to the exact
+  // evaluation; with the paper's balance (U = s I - cost) no utility depends on I_max, and the
+  // search is not made.
+  c.gain.screen_imax_margin = 100;
+  EXPECT_GT(exactOf(decisionWith(c, "screened", c.gain.screen_recheck)).size(), e_fixed.size());
+  c.gain.balance = "gain_scale";
+  c.gain.screen_imax_search = false;
+  const std::size_t fixed_scale =
+      exactOf(decisionWith(c, "screened", c.gain.screen_recheck)).size();
+  c.gain.screen_imax_search = true;
+  EXPECT_EQ(exactOf(decisionWith(c, "screened", c.gain.screen_recheck)).size(), fixed_scale);
 }
 
 // gain.evaluation checked flies the screened mission (the exhaustive shadow changes nothing) and
