@@ -211,8 +211,8 @@ Command addBenchCommand(CLI::App& app) {
                 // summed over the threads).
                 out["decision_setup_ms_median"] = io::percentile(setup, 50.0);
                 out["decision_hull_ms_median"] = io::percentile(hull, 50.0);
-                out["decision_hulls_reused"] =
-                    hulls_reused;  // the map's boundary as at the last decision
+                // Decisions whose map boundary was the last one's: the hull kept, not wrapped.
+                out["decision_hulls_reused"] = hulls_reused;
                 out["decision_scoring_ms_median"] = io::percentile(scoring, 50.0);
                 out["decision_paths_cpu_ms_median"] = io::percentile(paths, 50.0);
                 out["decision_gain_cpu_ms_median"] = io::percentile(gains, 50.0);

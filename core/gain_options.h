@@ -42,8 +42,8 @@ struct GainOptions {
   // every screen_ray_stride-th row and column, the frames every screen_frame_stride spacings),
   // then exactly the screen_recheck best by screened utility and the screen_recheck_gain
   // largest screened gains (and those that could hold I_max, below); only an exact gain can be
-  // chosen. "checked": screened, and every
-  // decision also scored exhaustively, timed apart, to compare the choices (`vantage bench`).
+  // chosen. "checked": screened, and every decision also scored exhaustively, timed apart, to
+  // compare the choices (`vantage bench`).
   std::string evaluation = "screened";
   int screen_ray_stride = 2;  // (at most rays_per_axis: a larger one acts as rays_per_axis)
   int screen_frame_stride = 2;
@@ -126,11 +126,9 @@ struct GainOptions {
     v("screen_recheck_gain", screen_recheck_gain,
       "screened: also re-checked exactly, the largest screened gains (they set I_max)");
     v("screen_imax_search", screen_imax_search,
-      "screened: then also re-check every other candidate that could hold I_max (docs/model.md "
-      "23)");
+      "screened: then re-check every other candidate that could hold I_max (docs/model.md 23)");
     v("screen_imax_margin", screen_imax_margin,
-      "screened: that search's margin on the largest exact-to-screened gain ratio seen (0.1: 10 "
-      "%)");
+      "screened: that search's margin on the largest exact-to-screened ratio seen (0.1 = 10 %)");
     v("gain_scale", gain_scale,
       "s in U = s I - cost with balance gain_scale; 0.3 matched the paper's turn balance on the bundled scenes (docs/model.md)");
     v("proximity_max_distance_m", proximity_max_distance_m,

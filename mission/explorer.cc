@@ -470,16 +470,15 @@ struct Explorer::Impl {
       recheckExactly(recheck);
       // I_max from an exact gain (docs/model.md 23): the screen's order among the largest gains
       // is the least sure, so every candidate that could still hold I_max, by the screen's
-      // error seen on the re-checked contenders, is re-checked too. (With balance gain_scale no
-      // utility depends on I_max.)
-      if (config.gain.screen_imax_search &&
-          (gain_model->isBaseline() || config.gain.balance != "gain_scale")) {
+      // error seen on the re-checked contenders, is re-checked too (not with the paper's
+      // balance, whose utilities do not depend on I_max).
+      if (config.gain.screen_imax_search && !paperBalance()) {
         std::vector<double> exact(static_cast<std::size_t>(n), 0.0);
+        std::vector<int> more = recheck;
         for (;;) {
-          for (int i : recheck)
+          for (int i : more)
             exact[static_cast<std::size_t>(i)] = cands[static_cast<std::size_t>(i)].gain;
-          const std::vector<int> more =
-              imaxContenders(order, screen_gain, exact, pick, config.gain.screen_imax_margin);
+          more = imaxContenders(order, screen_gain, exact, pick, config.gain.screen_imax_margin);
           if (more.empty()) break;
           for (int i : more) pick[static_cast<std::size_t>(i)] = 1;
           recheckExactly(more);
@@ -509,8 +508,11 @@ struct Explorer::Impl {
 
   // The factor of the reported gain: gain.gain_scale with balance gain_scale (the I of U = s I -
   // cost), else 1 (nats; the baselines' own units).
-  double gainScale() const {
-    return !gain_model->isBaseline() && config.gain.balance == "gain_scale" ? config.gain.gain_scale : 1.0;
+  double gainScale() const { return paperBalance() ? config.gain.gain_scale : 1.0; }
+  // The paper's form U = s I - cost (balance gain_scale, not a baseline): the one balance whose
+  // utilities do not depend on I_max.
+  bool paperBalance() const {
+    return !gain_model->isBaseline() && config.gain.balance == "gain_scale";
   }
 
   // MissionOptions::stop_when_explored: the valid candidates other than the start whose gain per
