@@ -37,10 +37,17 @@ void addOptions(CLI::App& app, vantage::scenegen::SceneSpec& spec, std::string& 
       ->capture_default_str();
   app.add_option("--wing-m", spec.wing_m,
                  "wing thickness (m) of l_shape, courtyard, u_shape; side of the tower's square "
-                 "footprint for tower; unused by box")
+                 "footprint for tower; thickness of each pier along x for bridge; unused by box, "
+                 "gable, cylinder")
       ->capture_default_str();
   app.add_option("--tower-height-m", spec.tower_height_m,
                  "tower only: height of the tower's top above the ground (m), > --height-m")
+      ->capture_default_str();
+  app.add_option("--ridge-height-m", spec.ridge_height_m,
+                 "gable only: height of the roof's ridge above the ground (m), > --height-m")
+      ->capture_default_str();
+  app.add_option("--passage-height-m", spec.passage_height_m,
+                 "bridge only: clear height of the passage under the deck (m), < --height-m")
       ->capture_default_str();
   app.add_option("--out", out, "output mesh, binary little-endian PLY (written atomically)")
       ->required();
@@ -68,7 +75,9 @@ int run(const vantage::scenegen::SceneSpec& spec, const std::string& out) {
 int main(int argc, char** argv) {
   CLI::App app{
       "Writes a procedural building as a closed triangle mesh (PLY), standing on z = 0 and "
-      "centred on x = y = 0, in metres, z up.",
+      "centred on x = y = 0, in metres, z up. Shapes: box, l_shape, courtyard, u_shape, tower "
+      "(rectilinear blocks), gable (a pitched roof, ridge along x), cylinder (a round tower, "
+      "axes --length-m and --width-m), bridge (a deck over a passage between two piers).",
       "vantage_generate_scene"};
   vantage::scenegen::SceneSpec spec;
   std::string out;

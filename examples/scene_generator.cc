@@ -1,6 +1,7 @@
 #include "examples/scene_generator.h"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -16,10 +17,12 @@
 namespace vantage::scenegen {
 namespace {
 
-enum class Shape { Box, LShape, Courtyard, UShape, Tower };
+enum class Shape { Box, LShape, Courtyard, UShape, Tower, Gable, Cylinder, Bridge };
 
-const std::array<Shape, 5> kShapes = {Shape::Box, Shape::LShape, Shape::Courtyard, Shape::UShape,
-                                      Shape::Tower};
+const std::array<Shape, 8> kShapes = {Shape::Box,   Shape::LShape, Shape::Courtyard, Shape::UShape,
+                                      Shape::Tower, Shape::Gable,  Shape::Cylinder,  Shape::Bridge};
+
+constexpr int kCylinderSides = 48;  // a multiple of 4: vertices on both axes, exact bounds
 
 const char* shapeName(Shape s) {
   switch (s) {
@@ -33,6 +36,12 @@ const char* shapeName(Shape s) {
       return "u_shape";
     case Shape::Tower:
       return "tower";
+    case Shape::Gable:
+      return "gable";
+    case Shape::Cylinder:
+      return "cylinder";
+    case Shape::Bridge:
+      return "bridge";
   }
   return "";
 }
@@ -115,8 +124,71 @@ CellSolid shapeCells(const SceneSpec& spec, Shape shape) {
     case Shape::Tower:
       return cellSolid({-x, -w / 2, w / 2, x}, {-y, -w / 2, w / 2, y}, {0, h, spec.tower_height_m},
                        [](int i, int j, int k) { return k == 0 || (i == 1 && j == 1); });
+    case Shape::Bridge:  // the piers i = 0 and 2, the deck k = 1
+      return cellSolid({-x, -x + w, x - w, x}, {-y, y}, {0, spec.passage_height_m, h},
+                       [](int i, int, int k) { return k == 1 || i != 1; });
+    case Shape::Gable:
+    case Shape::Cylinder:
+      break;  // prisms (prismSurface)
   }
   return {};
+}
+
+// A right prism: the convex polygon `section` (counter-clockwise in the (u, v) plane, u, v and
+// `axis` a right-handed triple of axes) from axis coordinate a0 to a1 > a0. Each cap is a fan
+// about the polygon's vertex mean, each side a quad as two triangles; wound counter-clockwise
+// seen from outside.
+TriangleMesh prismSurface(const std::vector<Eigen::Vector2d>& section, int axis, double a0,
+                          double a1) {
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const int n = static_cast<int>(section.size());
+  TriangleMesh mesh;
+  auto point = [&](const Eigen::Vector2d& q, double a) {
+    Eigen::Vector3d p;
+    p[u] = q.x();
+    p[v] = q.y();
+    p[axis] = a;
+    mesh.vertices_m.push_back(p.cast<float>());
+    return static_cast<int>(mesh.vertices_m.size()) - 1;
+  };
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& q : section) mean += q / n;
+  std::vector<int> low, high;
+  for (const auto& q : section) low.push_back(point(q, a0));
+  for (const auto& q : section) high.push_back(point(q, a1));
+  const int low_centre = point(mean, a0), high_centre = point(mean, a1);
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    mesh.triangles.emplace_back(high_centre, high[i], high[j]);  // faces +axis
+    mesh.triangles.emplace_back(low_centre, low[j], low[i]);     // faces -axis
+    // (low i, low j, high j, high i): the edge i -> j runs counter-clockwise, so its outward
+    // normal is (dv, -du) in (u, v), and (low j - low i) x (high j - low i) points there.
+    mesh.triangles.emplace_back(low[i], low[j], high[j]);
+    mesh.triangles.emplace_back(low[i], high[j], high[i]);
+  }
+  return mesh;
+}
+
+// The pentagon of a gable's cross-section in (y, z), and the ellipse's polygon in (x, y).
+std::vector<Eigen::Vector2d> gableSection(const SceneSpec& spec) {
+  const double y = spec.width_m / 2, h = spec.height_m;
+  return {{-y, 0}, {y, 0}, {y, h}, {0, spec.ridge_height_m}, {-y, h}};
+}
+std::vector<Eigen::Vector2d> cylinderSection(const SceneSpec& spec) {
+  std::vector<Eigen::Vector2d> section;
+  for (int i = 0; i < kCylinderSides; ++i) {
+    // Quarter turns by exact values, so that the bounds are exactly +-length / 2, +-width / 2.
+    const int quarter = i / (kCylinderSides / 4), rest = i % (kCylinderSides / 4);
+    const double angle = 2 * M_PI * rest / kCylinderSides;
+    double c = std::cos(angle), s = std::sin(angle);
+    for (int q = 0; q < quarter; ++q) {  // rotate by +90 deg
+      const double t = c;
+      c = -s;
+      s = t;
+    }
+    section.emplace_back(spec.length_m / 2 * c, spec.width_m / 2 * s);
+  }
+  return section;
 }
 
 // The boundary of the solid: every face between a filled cell and an empty one (or the outside),
@@ -192,7 +264,13 @@ void SceneSpec::validate() const {
   requirePositive("scene.length_m", length_m);
   requirePositive("scene.width_m", width_m);
   requirePositive("scene.height_m", height_m);
-  if (s == Shape::Box) return;
+  if (s == Shape::Gable) {
+    requireFinite("scene.ridge_height_m", ridge_height_m);
+    if (!(ridge_height_m > height_m))
+      failOption("scene.ridge_height_m", ridge_height_m,
+                 "must be > height_m (" + formatValue(height_m) + ") for a gable");
+  }
+  if (s == Shape::Box || s == Shape::Gable || s == Shape::Cylinder) return;
   requirePositive("scene.wing_m", wing_m);
   switch (s) {
     case Shape::LShape:  // a wing as thick as the footprint would leave a box
@@ -206,7 +284,18 @@ void SceneSpec::validate() const {
     case Shape::UShape:
       requireBelow("scene.wing_m", wing_m, {"length_m / 2", length_m / 2}, {"width_m", width_m}, s);
       break;
+    case Shape::Bridge:  // the piers must leave a passage between them
+      if (!(wing_m < length_m / 2))
+        failOption("scene.wing_m", wing_m,
+                   "must be < length_m / 2 (" + formatValue(length_m / 2) + ") for a bridge");
+      requirePositive("scene.passage_height_m", passage_height_m);
+      if (!(passage_height_m < height_m))
+        failOption("scene.passage_height_m", passage_height_m,
+                   "must be < height_m (" + formatValue(height_m) + ") for a bridge");
+      return;
     case Shape::Box:
+    case Shape::Gable:
+    case Shape::Cylinder:
       break;
   }
   if (s != Shape::Tower) return;
@@ -218,7 +307,11 @@ void SceneSpec::validate() const {
 
 TriangleMesh makeScene(const SceneSpec& spec) {
   spec.validate();
-  const CellSolid solid = shapeCells(spec, parseShape(spec.shape));
+  const Shape shape = parseShape(spec.shape);
+  if (shape == Shape::Gable)
+    return prismSurface(gableSection(spec), 0, -spec.length_m / 2, spec.length_m / 2);
+  if (shape == Shape::Cylinder) return prismSurface(cylinderSection(spec), 2, 0, spec.height_m);
+  const CellSolid solid = shapeCells(spec, shape);
   return SurfaceBuilder(solid).build();
 }
 
@@ -248,6 +341,12 @@ double analyticVolumeM3(const SceneSpec& spec) {
       return h * (l * w - (l - 2 * t) * (w - t));
     case Shape::Tower:
       return l * w * h + t * t * (spec.tower_height_m - h);
+    case Shape::Gable:
+      return l * w * (h + spec.ridge_height_m) / 2;
+    case Shape::Cylinder:  // the inscribed regular polygon of the ellipse
+      return h * kCylinderSides / 2.0 * (l / 2) * (w / 2) * std::sin(2 * M_PI / kCylinderSides);
+    case Shape::Bridge:
+      return l * w * h - (l - 2 * t) * w * spec.passage_height_m;
   }
   return 0;
 }

@@ -33,8 +33,10 @@ std::string sizeName(const Size& s) {
 }
 void PrintTo(const Size& s, std::ostream* out) { *out << sizeName(s); }
 
-// For the tower, `size.height_m` is the top of the tower and the podium a quarter of it. The
-// sizes are exact in float, so volumes and bounds can be compared exactly.
+// For the tower, `size.height_m` is the top of the tower and the podium a quarter of it; for the
+// gable the ridge and the eaves three quarters of it; for the bridge the passage half of it. The
+// sizes are exact in float, so volumes and bounds can be compared exactly (but for the
+// cylinder's vertices, rounded to float off the axes).
 SceneSpec specFor(const std::string& shape, const Size& size) {
   SceneSpec spec;
   spec.shape = shape;
@@ -45,6 +47,14 @@ SceneSpec specFor(const std::string& shape, const Size& size) {
   if (shape == "tower") {
     spec.height_m = size.height_m / 4;
     spec.tower_height_m = size.height_m;
+  }
+  if (shape == "gable") {
+    spec.height_m = size.height_m * 3 / 4;
+    spec.ridge_height_m = size.height_m;
+  }
+  if (shape == "bridge") {
+    spec.wing_m = size.length_m / 4;
+    spec.passage_height_m = size.height_m / 2;
   }
   return spec;
 }
@@ -105,7 +115,8 @@ TEST_P(SceneShapeTest, IsClosedManifoldAndConsistentlyOriented) {
   EXPECT_EQ(positions.size(), mesh.vertices_m.size()) << "two vertices at one position";
 }
 
-// One surface: a sphere (V - E + F = 2), or a torus (0) for the courtyard's ring.
+// One surface: a sphere (V - E + F = 2), or a torus (0) for the courtyard's ring (the bridge's
+// arch is a bent bar: a sphere, its passage closed only by the ground).
 TEST_P(SceneShapeTest, IsOneSurfaceOfTheShapesGenus) {
   const SceneSpec s = spec();
   const std::vector<int> chi = eulerCharacteristics(makeScene(s));
@@ -117,13 +128,15 @@ TEST_P(SceneShapeTest, EnclosedVolumeIsTheFormulasAndPositive) {
   const double expected_m3 = analyticVolumeM3(s);
   const double volume_m3 = enclosedVolumeM3(makeScene(s));
   EXPECT_GT(volume_m3, 0) << "triangles face inwards";
-  EXPECT_NEAR(volume_m3, expected_m3, 1e-9 * expected_m3);
+  // The cylinder's float vertices are within 2^-24 of the polygon's: 1e-7 of its volume.
+  EXPECT_NEAR(volume_m3, expected_m3, (s.shape == "cylinder" ? 1e-7 : 1e-9) * expected_m3);
 }
 
 TEST_P(SceneShapeTest, BoundsAreTheSpecsOnTheGroundAndCentred) {
   const SceneSpec s = spec();
   const TriangleMesh mesh = makeScene(s);
-  const double top_m = s.shape == "tower" ? s.tower_height_m : s.height_m;
+  const double top_m =
+      s.shape == "tower" ? s.tower_height_m : (s.shape == "gable" ? s.ridge_height_m : s.height_m);
   EXPECT_EQ(mesh.boundsMin(), Eigen::Vector3d(-s.length_m / 2, -s.width_m / 2, 0).cast<float>());
   EXPECT_EQ(mesh.boundsMax(), Eigen::Vector3d(s.length_m / 2, s.width_m / 2, top_m).cast<float>());
 }
@@ -143,17 +156,64 @@ TEST_P(SceneShapeTest, RoundTripsThroughPlyAsAScene) {
   EXPECT_EQ(enclosedVolumeM3(scene.mesh), enclosedVolumeM3(mesh));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ShapesAndSizes, SceneShapeTest,
-    testing::Combine(testing::Values("box", "l_shape", "courtyard", "u_shape", "tower"),
-                     testing::Values(Size{10, 8, 6}, Size{40, 30, 20}, Size{100, 60, 50})),
-    [](const testing::TestParamInfo<SceneShapeTest::ParamType>& info) {
-      return std::get<0>(info.param) + "_" + sizeName(std::get<1>(info.param));
-    });
+INSTANTIATE_TEST_SUITE_P(ShapesAndSizes, SceneShapeTest,
+                         testing::Combine(testing::Values("box", "l_shape", "courtyard", "u_shape",
+                                                          "tower", "gable", "cylinder", "bridge"),
+                                          testing::Values(Size{10, 8, 6}, Size{40, 30, 20},
+                                                          Size{100, 60, 50})),
+                         [](const testing::TestParamInfo<SceneShapeTest::ParamType>& info) {
+                           return std::get<0>(info.param) + "_" + sizeName(std::get<1>(info.param));
+                         });
 
 TEST(SceneGeneratorTest, KnownShapesAreTheTestedOnes) {
-  EXPECT_EQ(knownShapes(),
-            (std::vector<std::string>{"box", "l_shape", "courtyard", "u_shape", "tower"}));
+  EXPECT_EQ(knownShapes(), (std::vector<std::string>{"box", "l_shape", "courtyard", "u_shape",
+                                                     "tower", "gable", "cylinder", "bridge"}));
+}
+
+// The shapes that are not rectilinear: the gable's roof planes through the eaves and the ridge,
+// the cylinder's vertices on its ellipse, its faces at 48 angles about z.
+TEST(SceneGeneratorTest, GableRoofAndCylinderWallAreWhereTheirFormulasPutThem) {
+  SceneSpec gable;
+  gable.shape = "gable";
+  gable.length_m = 20;
+  gable.width_m = 10;
+  gable.height_m = 6;
+  gable.ridge_height_m = 10;
+  const TriangleMesh roof = makeScene(gable);
+  int sloped = 0;
+  for (const auto& t : roof.triangles) {
+    const Eigen::Vector3f a = roof.vertices_m[t.x()], b = roof.vertices_m[t.y()],
+                          c = roof.vertices_m[t.z()];
+    const Eigen::Vector3f n = (b - a).cross(c - a).normalized();
+    if (std::abs(n.y()) < 1e-6f || std::abs(n.z()) < 1e-6f) continue;  // walls, floor, gable ends
+    ++sloped;
+    // Rise 4 m over a half width of 5 m, each side: normal (0, +-4, 5) / sqrt(41).
+    EXPECT_NEAR(n.z(), 5 / std::sqrt(41.0), 1e-6);
+    EXPECT_NEAR(std::abs(n.y()), 4 / std::sqrt(41.0), 1e-6);
+    for (const Eigen::Vector3f& p : {a, b, c})
+      EXPECT_NEAR(p.z(), 10 - 4 * std::abs(p.y()) / 5, 1e-5);  // on the roof's plane
+  }
+  EXPECT_EQ(sloped, 4);  // two triangles each side of the ridge
+
+  SceneSpec round;
+  round.shape = "cylinder";
+  round.length_m = 30;
+  round.width_m = 12;
+  round.height_m = 25;
+  const TriangleMesh wall = makeScene(round);
+  std::set<int> angles_deg;
+  for (const auto& v : wall.vertices_m) {
+    if (std::abs(v.x()) < 1e-6f && std::abs(v.y()) < 1e-6f) continue;  // a cap's centre
+    EXPECT_NEAR(std::pow(v.x() / 15, 2) + std::pow(v.y() / 6, 2), 1.0, 1e-6);
+  }
+  for (const auto& t : wall.triangles) {
+    const Eigen::Vector3f a = wall.vertices_m[t.x()], b = wall.vertices_m[t.y()],
+                          c = wall.vertices_m[t.z()];
+    const Eigen::Vector3f n = (b - a).cross(c - a);
+    if (std::abs(n.z()) > 1e-6f * n.norm()) continue;  // a cap
+    angles_deg.insert(static_cast<int>(std::lround(std::atan2(n.y(), n.x()) * 180 / M_PI)));
+  }
+  EXPECT_EQ(angles_deg.size(), 48u);
 }
 
 TEST(SceneGeneratorTest, BoxIsTwelveTrianglesAndIgnoresTheWing) {
@@ -171,7 +231,7 @@ TEST(SceneGeneratorTest, DefaultsMakeEveryShape) {
     spec.shape = shape;
     EXPECT_NO_THROW(spec.validate()) << shape;
     EXPECT_NEAR(enclosedVolumeM3(makeScene(spec)), analyticVolumeM3(spec),
-                1e-9 * analyticVolumeM3(spec))
+                (shape == "cylinder" ? 1e-7 : 1e-9) * analyticVolumeM3(spec))
         << shape;
   }
 }
@@ -195,11 +255,24 @@ SceneSpec with(const std::string& shape, double length_m, double width_m, double
   return s;
 }
 
+SceneSpec withRidge(double height_m, double ridge_height_m) {
+  SceneSpec s = with("gable", 10, 8, height_m, -1);  // a gable reads no wing
+  s.ridge_height_m = ridge_height_m;
+  return s;
+}
+
+SceneSpec withPassage(double wing_m, double passage_height_m) {
+  SceneSpec s = with("bridge", 10, 8, 6, wing_m);
+  s.passage_height_m = passage_height_m;
+  return s;
+}
+
 TEST(SceneGeneratorTest, EachBadFieldIsAConfigErrorNamingFieldValueAndRule) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<BadSpec> cases = {
       {"unknown shape", with("dome", 10, 8, 6, 2), "scene.shape",
-       "scene.shape = \"dome\": must be one of box, l_shape, courtyard, u_shape, tower"},
+       "scene.shape = \"dome\": must be one of box, l_shape, courtyard, u_shape, tower, gable, "
+       "cylinder, bridge"},
       {"negative length", with("box", -5, 8, 6, 2), "scene.length_m",
        "scene.length_m = -5: must be > 0"},
       {"zero width", with("box", 10, 0, 6, 2), "scene.width_m", "scene.width_m = 0: must be > 0"},
@@ -222,6 +295,16 @@ TEST(SceneGeneratorTest, EachBadFieldIsAConfigErrorNamingFieldValueAndRule) {
        "scene.tower_height_m = 6: must be > height_m (6) for a tower"},
       {"infinite tower", with("tower", 10, 8, 6, 2, std::numeric_limits<double>::infinity()),
        "scene.tower_height_m", "scene.tower_height_m = inf: must be a finite number"},
+      {"ridge at the eaves", withRidge(6, 6), "scene.ridge_height_m",
+       "scene.ridge_height_m = 6: must be > height_m (6) for a gable"},
+      {"nan ridge", withRidge(6, nan), "scene.ridge_height_m",
+       "scene.ridge_height_m = nan: must be a finite number"},
+      {"piers meeting", withPassage(5, 4), "scene.wing_m",
+       "scene.wing_m = 5: must be < length_m / 2 (5) for a bridge"},
+      {"no passage", withPassage(2, 0), "scene.passage_height_m",
+       "scene.passage_height_m = 0: must be > 0"},
+      {"passage through the deck", withPassage(2, 6), "scene.passage_height_m",
+       "scene.passage_height_m = 6: must be < height_m (6) for a bridge"},
   };
   for (const auto& c : cases) {
     for (int call = 0; call < 3; ++call) {
