@@ -186,6 +186,9 @@ ImageBounds boxImageBounds(const Eigen::Matrix3d& R, const Eigen::Vector3d& o, c
   return b;
 }
 
+// Rays set up at a time: their starts (48 bytes each) stay in the first-level cache.
+constexpr std::size_t kRayBatch = 256;
+
 template <class Policy>
 double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vector<Eigen::Vector3d>& rays,
                       double r_max, const Pose& view, GainScratch& scratch, bool new_frame = true) {
@@ -225,6 +228,70 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
   // camera image are dropped before clipping.
   const bool inside = (o.cast<double>().array() >= lo.array()).all() && (o.cast<double>().array() <= hi.array()).all();
   const ImageBounds bounds = inside ? ImageBounds{} : boxImageBounds(R, o.cast<double>(), lo, hi);
+  if constexpr (kSkip) {
+    // The rays' directions and entry points kRayBatch at a time, in a loop with no walk between
+    // them, then their walks: the same arithmetic in the same ray order as one loop, 10 % less
+    // time in `core_bench BM_PathGain/large:0` (docs/performance.md).
+    auto& starts = scratch.ray_starts;
+    starts.resize(std::min<std::size_t>(rays.size(), kRayBatch));
+    for (std::size_t first = 0; first < rays.size(); first += kRayBatch) {
+      const std::size_t last = std::min(rays.size(), first + kRayBatch);
+      std::size_t count = 0;
+      for (std::size_t k = first; k < last; ++k) {
+        const Eigen::Vector3d& d = rays[k];
+        if (!bounds.contains(d)) continue;
+        const Eigen::Vector3f dir = (R * d).cast<float>();
+        GainScratch::RayStart& r = starts[count];
+        r.inv[0] = 1.0 / static_cast<double>(dir.x());
+        r.inv[1] = 1.0 / static_cast<double>(dir.y());
+        r.inv[2] = 1.0 / static_cast<double>(dir.z());
+        r.t_from = 0.0;
+        if (!inside && !clipToBox(o, dir, r.inv, static_cast<double>(range), lo, hi, &r.t_from))
+          continue;
+        r.dir[0] = dir.x();
+        r.dir[1] = dir.y();
+        r.dir[2] = dir.z();
+        ++count;
+      }
+      for (std::size_t k = 0; k < count; ++k) {
+        const GainScratch::RayStart& rs = starts[k];
+        const Eigen::Vector3f dir(rs.dir[0], rs.dir[1], rs.dir[2]);
+        typename Policy::Ray ray;
+        policy.beginRay(ray);
+        if (walk.startUnit(f, o, origin_key, dir, rs.inv, rs.t_from, static_cast<double>(range))) {
+          const std::uint8_t* free_distance = octant_fields + walk.octant() * g.size();
+          std::int64_t seen_at = steps;  // `steps` when the policy last saw a voxel of this ray
+          bool go_on = true;             // its last visit's answer
+          const auto visit = [&](std::int64_t i, const int* key) {
+            s.i = i;
+            s.st = static_cast<VoxelState>(state[i]);
+            s.key[0] = key[0];
+            s.key[1] = key[1];
+            s.key[2] = key[2];
+            seen_at = steps;
+            return go_on = policy.visit(s, ray, frame);
+          };
+          const auto non_free = [&](std::int64_t i, const int* key) {
+            if (steps - 1 > seen_at) policy.passed(ray);  // passable voxels came before this one
+            return visit(i, key) && policy.skipping(ray);
+          };
+          while (walk.step(free_distance, steps, non_free)) {
+          }
+          // A policy that stopped skipping (proximity count behind its surface) sees the rest of
+          // the ray voxel by voxel.
+          if (go_on && !policy.skipping(ray))
+            while (walk.advance()) {
+              ++steps;
+              if (!visit(walk.i, walk.r.key)) break;
+            }
+        }
+        policy.endRay(ray, frame);
+      }
+    }
+    scratch.voxel_steps += steps;
+    return policy.value(frame);
+  }
+  // The gains without a pass rule: computeRayKeys' walk, voxel by voxel.
   for (const auto& d : rays) {
     if (!bounds.contains(d)) continue;
     const Eigen::Vector3f dir = (R * d).cast<float>();
@@ -235,56 +302,27 @@ double denseFrameGain(const VoxelGrid& g, const Policy& policy, const std::vecto
       continue;  // the ray misses the box
     typename Policy::Ray ray;
     policy.beginRay(ray);
-    if constexpr (kSkip) {
-      if (walk.startUnit(f, o, origin_key, dir, inv, t_from, static_cast<double>(range))) {
-        const std::uint8_t* free_distance = octant_fields + walk.octant() * g.size();
-        std::int64_t seen_at = steps;  // `steps` when the policy last saw a voxel of this ray
-        bool go_on = true;             // its last visit's answer
-        const auto visit = [&](std::int64_t i, const int* key) {
-          s.i = i;
-          s.st = static_cast<VoxelState>(state[i]);
-          s.key[0] = key[0];
-          s.key[1] = key[1];
-          s.key[2] = key[2];
-          seen_at = steps;
-          return go_on = policy.visit(s, ray, frame);
-        };
-        const auto non_free = [&](std::int64_t i, const int* key) {
-          if (steps - 1 > seen_at) policy.passed(ray);  // passable voxels came before this one
-          return visit(i, key) && policy.skipping(ray);
-        };
-        while (walk.step(free_distance, steps, non_free)) {
-        }
-        // A policy that stopped skipping (proximity count behind its surface) sees the rest of
-        // the ray voxel by voxel.
-        if (go_on && !policy.skipping(ray))
-          while (walk.advance()) {
-            ++steps;
-            if (!visit(walk.i, walk.r.key)) break;
-          }
-      }
-    } else {
-      // From one voxel before the entry point (or o): the same voxels inside the box as from o.
-      const double t_start = std::max(0.0, t_from - f.res);
-      const Eigen::Vector3f start = t_start > 0 ? Eigen::Vector3f(o + dir * static_cast<float>(t_start)) : o;
-      const Eigen::Vector3f end = o + dir * range;
-      bool entered = false;
-      detail::walkOctoRay(f, start, end, [&](int kx, int ky, int kz) {
-        const int ix = kx - ox, iy = ky - oy, iz = kz - oz;
-        if (static_cast<unsigned>(ix) >= static_cast<unsigned>(nx) ||
-            static_cast<unsigned>(iy) >= static_cast<unsigned>(ny) ||
-            static_cast<unsigned>(iz) >= static_cast<unsigned>(nz))
-          return !entered;
-        entered = true;
-        ++steps;
-        s.i = ix + static_cast<std::int64_t>(nx) * (iy + static_cast<std::int64_t>(ny) * iz);
-        s.st = static_cast<VoxelState>(state[s.i]);
-        s.key[0] = kx;
-        s.key[1] = ky;
-        s.key[2] = kz;
-        return policy.visit(s, ray, frame);
-      });
-    }
+    // From one voxel before the entry point (or o): the same voxels inside the box as from o.
+    const double t_start = std::max(0.0, t_from - f.res);
+    const Eigen::Vector3f start =
+        t_start > 0 ? Eigen::Vector3f(o + dir * static_cast<float>(t_start)) : o;
+    const Eigen::Vector3f end = o + dir * range;
+    bool entered = false;
+    detail::walkOctoRay(f, start, end, [&](int kx, int ky, int kz) {
+      const int ix = kx - ox, iy = ky - oy, iz = kz - oz;
+      if (static_cast<unsigned>(ix) >= static_cast<unsigned>(nx) ||
+          static_cast<unsigned>(iy) >= static_cast<unsigned>(ny) ||
+          static_cast<unsigned>(iz) >= static_cast<unsigned>(nz))
+        return !entered;
+      entered = true;
+      ++steps;
+      s.i = ix + static_cast<std::int64_t>(nx) * (iy + static_cast<std::int64_t>(ny) * iz);
+      s.st = static_cast<VoxelState>(state[s.i]);
+      s.key[0] = kx;
+      s.key[1] = ky;
+      s.key[2] = kz;
+      return policy.visit(s, ray, frame);
+    });
     policy.endRay(ray, frame);
   }
   scratch.voxel_steps += steps;

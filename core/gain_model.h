@@ -32,6 +32,13 @@ enum class PassRule : std::uint8_t {
 // not). Sized on first use; no allocation per call afterwards.
 struct GainScratch {
   std::vector<std::uint64_t> visited;
+  // A frame's rays that reach the box, set up before any is walked (denseFrameGain).
+  struct RayStart {
+    float dir[3];
+    double inv[3];
+    double t_from;
+  };
+  std::vector<RayStart> ray_starts;
   std::int64_t voxel_steps = 0;  // voxels fed to the gain logic since construction (statistics)
   // Starts a frame over n voxels: clears the visited bits.
   void beginFrame(std::int64_t n);
