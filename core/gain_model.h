@@ -32,7 +32,7 @@ enum class PassRule : std::uint8_t {
 // not). Sized on first use; no allocation per call afterwards.
 struct GainScratch {
   std::vector<std::uint64_t> visited;
-  // A frame's rays that reach the box, set up before any is walked (denseFrameGain).
+  // Up to 256 of a frame's rays that reach the box, set up before they are walked (denseFrameGain).
   struct RayStart {
     float dir[3];
     double inv[3];
