@@ -107,6 +107,14 @@ void MapUpdater::countNoReturns(VoxelGrid& grid, const DepthFrame& frame) {
   const Eigen::Vector3f o = f.toFrame(frame.T_world_camera.translation());
   const Eigen::Vector3i dims = grid.dims();
   const std::uint8_t* state = grid.stateArray().data();
+  // The grid's box in the DDA frame, one voxel wider on every side: a ray whose segment lies
+  // beyond it on some axis cannot reach a voxel of the grid (the walk keeps within rounding of
+  // its segment), so it is not walked: the same voxels counted, without the steps of the rays
+  // that pass the box (docs/performance.md).
+  const Eigen::Array3f lo =
+      (f.key_offset.cast<double>() * s - Eigen::Vector3d::Constant(s)).cast<float>().array();
+  const Eigen::Array3f hi =
+      lo + ((dims.cast<double>() + Eigen::Vector3d::Constant(2.0)) * s).cast<float>().array();
   for (int row = step_y / 2; row < frame.height; row += step_y) {
     const double y = (row + 0.5 - frame.cy_px) / frame.fy_px;
     for (int col = step_x / 2; col < frame.width; col += step_x) {
@@ -115,8 +123,11 @@ void MapUpdater::countNoReturns(VoxelGrid& grid, const DepthFrame& frame) {
       ++stats_.no_return_rays;
       const double x = (col + 0.5 - frame.cx_px) / frame.fx_px;
       const Eigen::Vector3f dir = (R * Eigen::Vector3d(x, y, 1.0).normalized()).cast<float>();
+      const Eigen::Vector3f end = o + dir * static_cast<float>(range_m);
+      if ((o.array().max(end.array()) < lo).any() || (o.array().min(end.array()) > hi).any())
+        continue;
       bool entered = false;
-      detail::walkOctoRay(f, o, o + dir * static_cast<float>(range_m), [&](int kx, int ky, int kz) {
+      detail::walkOctoRay(f, o, end, [&](int kx, int ky, int kz) {
         const int ix = kx - f.key_offset.x(), iy = ky - f.key_offset.y(), iz = kz - f.key_offset.z();
         if (ix < 0 || iy < 0 || iz < 0 || ix >= dims.x() || iy >= dims.y() || iz >= dims.z())
           return !entered;  // before the box, go on; after it, stop

@@ -43,7 +43,7 @@ struct IntegrationStats {
   std::int64_t views_stored = 0;
   std::int64_t protected_misses = 0;   // misses not applied by the surface rule (per ray)
   std::int64_t spaced_misses = 0;      // misses not applied by the spacing rule (per voxel)
-  std::int64_t no_return_rays = 0;     // sampled no-return pixels walked (depth frames)
+  std::int64_t no_return_rays = 0;     // sampled no-return pixels (depth frames)
   std::int64_t no_return_voxels = 0;   // unknown voxels that counted this frame's no-return
 };
 

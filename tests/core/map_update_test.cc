@@ -137,6 +137,73 @@ TEST(MapUpdater, NoReturnPixelsCountTheUnknownVoxelsTheyCrossAndChangeNoOccupanc
   EXPECT_EQ(g.noReturnFrames(g.index(4, 4, 3)), 2);
 }
 
+// The no-return walk skips the rays that pass the box (docs/performance.md). Two 64 x 64 frames
+// with a 116 deg field over an 8 m range: from 2 m off a corner of the box, towards it (many
+// rays pass a whole side of the box, some its corner, the rest cross it), and from 7.3 m before
+// a face, where the rays that reach the box end in its second layer of voxels (the walk leaves
+// out the end voxel: they count the first layer only). Every voxel counts
+// the frame exactly when OctoMap's own computeRayKeys, from the camera over the range, crosses
+// it for some sampled pixel (a fresh map: nothing occupied to stop at).
+TEST(MapUpdater, NoReturnCountsAreOctoMapsRayKeysWhetherOrNotTheRayPassesTheBox) {
+  struct View {
+    Eigen::Vector3d at;
+    double yaw_rad;
+    int min_missing, min_counted;
+  };
+  for (const View& view : {View{{-4.0, -3.9, 3.2}, kPi / 4, 64 * 64 / 4, 100},
+                           View{{-9.3, 0.1, 3.2}, 0.0, 64 * 64 / 2, 4}}) {
+    MapOptions m;
+    VoxelGrid g(smallBox(), m);
+    MapUpdater u(m, CameraOptions{});
+    Pose p;
+    p.position_m = view.at;
+    p.yaw_rad = view.yaw_rad;  // level
+    DepthFrame f;
+    f.width = f.height = 64;
+    f.fx_px = f.fy_px = 20.0;  // every pixel sampled: floor(20 * 0.5 / 8) = 1
+    f.cx_px = f.cy_px = 32.0;
+    f.T_world_camera = worldFromCamera(p);
+    f.max_range_m = 8.0;
+    f.depth_m.assign(64 * 64, 0.0f);
+    u.integrate(g, f);
+    EXPECT_EQ(u.lastStats().no_return_rays, 64 * 64);
+
+    octomap::OcTree tree(m.voxel_size_m);
+    std::vector<int> expected(static_cast<std::size_t>(g.size()), 0);
+    const Eigen::Matrix3d R = f.T_world_camera.linear();
+    const Eigen::Vector3f o = p.position_m.cast<float>();  // the box's corner is on the lattice
+    int missing = 0;
+    for (int row = 0; row < 64; ++row)
+      for (int col = 0; col < 64; ++col) {
+        const Eigen::Vector3d ray((col + 0.5 - 32.0) / 20.0, (row + 0.5 - 32.0) / 20.0, 1.0);
+        const Eigen::Vector3f dir = (R * ray.normalized()).cast<float>();
+        const Eigen::Vector3f end = o + dir * 8.0f;
+        octomap::KeyRay keys;
+        ASSERT_TRUE(tree.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()),
+                                        octomap::point3d(end.x(), end.y(), end.z()), keys));
+        bool in = false;
+        for (const octomap::OcTreeKey& k : keys) {
+          const octomap::point3d c = tree.keyToCoord(k);
+          const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+          if (!g.box().contains(centre)) continue;
+          const Eigen::Vector3i v = g.keyOf(centre);
+          expected[static_cast<std::size_t>(g.index(v.x(), v.y(), v.z()))] = 1;
+          in = true;
+        }
+        missing += !in;
+      }
+    EXPECT_GT(missing, view.min_missing) << view.at.transpose();
+    int counted = 0;
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+      ASSERT_EQ(g.noReturnFrames(i), expected[static_cast<std::size_t>(i)])
+          << g.key(i).transpose() << " from " << view.at.transpose();
+      counted += expected[static_cast<std::size_t>(i)];
+    }
+    EXPECT_GE(counted, view.min_counted) << view.at.transpose();
+    EXPECT_EQ(u.lastStats().no_return_voxels, counted);
+  }
+}
+
 TEST(MapUpdater, ANoReturnRayStopsAtAnOccupiedVoxel) {
   // A point cloud seen sideways makes voxel (4, 4, 4) occupied and leaves the column above it
   // unknown; the no-return ray down the column counts z = 10 .. 5 and stops there.
