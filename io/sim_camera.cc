@@ -143,6 +143,10 @@ DepthRenderer::DepthRenderer(const TriangleMesh& mesh, bool ground_plane) : impl
   impl_->device = rtcNewDevice("verbose=0");
   if (!impl_->device) throw Error("simulated camera: Embree device creation failed");
   impl_->scene = rtcNewScene(impl_->device);
+  // Robust traversal and intersection: without it, rare rays pass between two triangles that
+  // share an edge and see through a closed mesh (a default `simulate` of a generated 48-sided
+  // silo carved a line of 25 voxels free inside it; docs/performance.md).
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   impl_->vertices.reserve(mesh.vertices_m.size());
   for (const auto& v : mesh.vertices_m) impl_->vertices.push_back(v.cast<double>());
   impl_->triangles = mesh.triangles;

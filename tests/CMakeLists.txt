@@ -31,7 +31,7 @@ vantage_test_program(examples_tests examples vantage::scenegen vantage::io)
 if(TARGET examples_tests)
   target_compile_definitions(examples_tests PRIVATE
     VANTAGE_GENERATOR_BINARY="$<TARGET_FILE:vantage_generate_scene>")
-  add_dependencies(examples_tests vantage_generate_scene)
+  add_dependencies(examples_tests vantage_generate_scene vantage)
 endif()
 if(TARGET cli_tests)
   add_dependencies(cli_tests vantage)
