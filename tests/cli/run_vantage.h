@@ -1,5 +1,6 @@
 #pragma once
-// Runs the vantage binary as an operator would, for the tests of tests/cli/.
+// Runs the vantage binary (or another program of the build) as an operator would, for the tests
+// of tests/cli/ and tests/examples/.
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,9 +17,10 @@ struct Outcome {
   std::string out;  // standard output, plus standard error when asked
 };
 
-inline Outcome runVantage(const std::string& args, const std::string& stdin_text,
-                          bool with_stderr = true) {
-  std::string cmd = std::string(VANTAGE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+// Runs `binary args` (any program of the build), its standard input the given text.
+inline Outcome runProgram(const std::string& binary, const std::string& args,
+                          const std::string& stdin_text, bool with_stderr = true) {
+  std::string cmd = binary + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
   // The input file is this process's own (ctest runs test programs side by side), removed after.
   const std::string input =
       testing::TempDir() + "/vantage_stdin_" + std::to_string(::getpid()) + ".txt";
@@ -35,6 +37,11 @@ inline Outcome runVantage(const std::string& args, const std::string& stdin_text
   const int status = pclose(pipe);
   if (!stdin_text.empty()) std::remove(input.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+inline Outcome runVantage(const std::string& args, const std::string& stdin_text,
+                          bool with_stderr = true) {
+  return runProgram(VANTAGE_BINARY, args, stdin_text, with_stderr);
 }
 
 inline Outcome runVantage(const std::string& args, bool with_stderr = true) {

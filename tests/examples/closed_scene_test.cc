@@ -13,6 +13,7 @@
 #include "examples/scene_generator.h"
 #include "io/map_io.h"
 #include "io/mesh_io.h"
+#include "tests/cli/run_vantage.h"
 
 namespace vantage {
 namespace {
@@ -28,10 +29,9 @@ TEST(ClosedScene, TheDefaultMissionCarvesNothingInsideASilo) {
   const std::string dir = testing::TempDir() + "/closed_scene_" + std::to_string(::getpid());
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   io::writePlyMesh(dir + "/silo.ply", scenegen::makeScene(spec));
-  const std::string cmd = std::string(VANTAGE_BINARY) + " simulate --scene " + dir +
-                          "/silo.ply --views 10 -q --out " + dir + "/out > " + dir +
-                          "/log.txt 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const Outcome run =
+      runVantage("simulate --scene " + dir + "/silo.ply --views 10 -q --out " + dir + "/out");
+  ASSERT_EQ(run.code, 0) << run.out;
   const VoxelGrid map = io::loadMap(dir + "/out/map");
   // OctoMap's discretised update casts each ray to the centre of its end voxel, which can lie
   // behind the surface: the voxels within a voxel or two of the wall may be carved by design.

@@ -1,9 +1,7 @@
 // vantage_generate_scene as an operator runs it: exit codes, messages, and the file it leaves.
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -12,22 +10,12 @@
 #include <gtest/gtest.h>
 
 #include "io/scene.h"
+#include "tests/cli/run_vantage.h"
 
 namespace {
 
-struct Outcome {
-  int code;         // exit code (-1 when killed by a signal)
-  std::string out;  // standard output and standard error
-};
-
 Outcome runGenerator(const std::string& args) {
-  const std::string cmd = std::string(VANTAGE_GENERATOR_BINARY) + " " + args + " 2>&1 < /dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return runProgram(VANTAGE_GENERATOR_BINARY, args, std::string());
 }
 
 std::string folder() {
