@@ -29,6 +29,9 @@ struct CostOptions {
   // ramp's progress, 0 at t_critical, 1 at the latest landing) or "distance_units" (in units of
   // w_d times the longest path, Table 1's ratio to w_d).
   std::string time_terms = "shares";
+  // With gain.balance per_decision, the weight of theta / pi against the path's d / d_max (both
+  // shares of this decision's range; docs/model.md 31). 1: a half turn costs the longest path.
+  double turn_share = 1.0;
 
   void validate() const {
     requireWeight("cost.distance_weight_per_m", distance_weight_per_m);
@@ -42,6 +45,7 @@ struct CostOptions {
       failOption("cost.weight_ramp", weight_ramp, "must be one of remaining_time, time_limit");
     if (time_terms != "shares" && time_terms != "distance_units")
       failOption("cost.time_terms", time_terms, "must be one of shares, distance_units");
+    requireRange("cost.turn_share", turn_share, 0.0, 100.0);
   }
 
   template <class V>
@@ -71,6 +75,9 @@ struct CostOptions {
       "with gain.balance per_decision: shares (each time term its share of the largest among the "
       "candidates, times w(t) / w_max and the ramp's progress from t_critical) or distance_units "
       "(in units of w_d times the longest path)");
+    v("turn_share", turn_share,
+      "with gain.balance per_decision: the weight of theta / pi in U = I / I_max - d / d_max - "
+      "turn_share theta / pi - time terms (1: a half turn costs as much as the longest path)");
   }
 
   // The largest weight validate() takes (Table 1's largest is 3e4): far beyond it, a wrong unit.

@@ -27,7 +27,7 @@ struct GainOptions {
   // the current map (MODEL 6 as printed: a voxel seen by n frames counts n times).
   std::string path_gain = "distinct_voxels";
   // How gain and cost are balanced (docs/model.md, decision 20): "per_decision" U = I / I_max -
-  // d / d_max - theta / pi - T(t) [f + d_start + z] / (w_d d_max), each term a share of the
+  // d / d_max - turn_share theta / pi - time terms (CostOptions), each term a share of the
   // decision's own range (I_max, d_max: the largest gain and path among its candidates);
   // "gain_scale" U = gain_scale I - cost (Eq. 4 and 17 with a scale: the paper's form).
   std::string balance = "per_decision";
@@ -111,7 +111,7 @@ struct GainOptions {
       "distinct_voxels: a voxel counts once per path (first frame reaching it); sum_of_frames: the "
       "frames' gains summed (MODEL 6 as printed)");
     v("balance", balance,
-      "per_decision: U = I / I_max - d / d_max - theta / pi - time terms / (w_d d_max) over the decision's "
+      "per_decision: U = I / I_max - d / d_max - cost.turn_share theta / pi - time terms over the decision's "
       "candidates (no scale to calibrate); gain_scale: U = gain_scale * I - cost (the paper's form)");
     v("worth_fraction", worth_fraction,
       "a candidate is worth flying to when its gain per metre reaches this share of a new-surface frame "

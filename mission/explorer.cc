@@ -584,7 +584,8 @@ struct Explorer::Impl {
                                         share(k.altitude, co.altitude_weight_max_per_m, highest_m));
       else if (time_unit > 0)
         time_terms = (k.obstacle_below + k.start_distance + k.altitude) / time_unit;
-      c.utility = gain - c.path_length_m / longest_m - c.max_turn_rad / kPi - time_terms;
+      c.utility =
+          gain - c.path_length_m / longest_m - co.turn_share * c.max_turn_rad / kPi - time_terms;
     }
   }
 

@@ -350,6 +350,45 @@ TEST(Explorer, AScreenThatRechecksEveryCandidateIsTheExhaustiveDecision) {
 }
 
 // With the default screen, the re-checked candidates (the 12 best screened utilities and the 3
+// The default balance (docs/model.md 20 and 31), from each candidate's own reported figures:
+// U = I / I_max - d / d_max - turn_share theta / pi (d_max at least one frame spacing; no time
+// terms this early). And a larger turn weight never chooses a sharper turn: with the same
+// candidates and gains, the winners x1 (weight s1) and x2 (s2 > s1) satisfy
+// A1 - s1 T1 >= A2 - s1 T2 and A2 - s2 T2 >= A1 - s2 T1, so (s2 - s1)(T1 - T2) >= 0.
+TEST(Explorer, ThePerDecisionUtilityWeighsTheTurnByTurnShare) {
+  double chosen_turn_rad[2] = {0, 0};
+  const double shares[2] = {1.0, 3.0};
+  bool any_turns_differ = false;
+  for (int k = 0; k < 2; ++k) {
+    Config c = smallConfig();
+    c.gain.evaluation = "exhaustive";
+    c.cost.turn_share = shares[k];
+    Explorer e(c, halfSeenMap(c), 2);
+    VehicleState state;
+    state.position_m = Eigen::Vector3d(0, -10.5, 6);
+    state.direction_of_motion = Eigen::Vector3d(1, 0, 0);  // flying east along the front
+    const Decision d = e.decideNext(state);
+    ASSERT_EQ(d.status, DecisionStatus::Ok) << d.message;
+    ASSERT_GT(d.ranked.size(), 10u);
+    EXPECT_FALSE(d.time_cost_active);
+    double best_gain = 0, longest_m = c.gain.frame_spacing_m;
+    for (const RankedCandidate& r : d.ranked) {
+      best_gain = std::max(best_gain, r.gain);
+      longest_m = std::max(longest_m, r.path_length_m);
+      any_turns_differ |= std::abs(r.max_turn_rad - d.ranked[0].max_turn_rad) > 0.1;
+    }
+    ASSERT_GT(best_gain, 0.0);
+    for (const RankedCandidate& r : d.ranked)
+      EXPECT_NEAR(
+          r.utility,
+          r.gain / best_gain - r.path_length_m / longest_m - shares[k] * r.max_turn_rad / kPi,
+          1e-12);
+    chosen_turn_rad[k] = d.ranked[0].max_turn_rad;
+  }
+  EXPECT_TRUE(any_turns_differ);  // the turns matter in this decision
+  EXPECT_LE(chosen_turn_rad[1], chosen_turn_rad[0]);
+}
+
 // largest screened gains: 12 to 15 of them) carry their exact gain, the same as the exhaustive
 // decision's for the same candidate, and come first; the others carry the screen's estimate.
 TEST(Explorer, TheScreenedDecisionChoosesAmongExactGains) {
