@@ -111,8 +111,9 @@ struct GainOptions {
       "distinct_voxels: a voxel counts once per path (first frame reaching it); sum_of_frames: the "
       "frames' gains summed (MODEL 6 as printed)");
     v("balance", balance,
-      "per_decision: U = I / I_max - d / d_max - cost.turn_share theta / pi - time terms over the decision's "
-      "candidates (no scale to calibrate); gain_scale: U = gain_scale * I - cost (the paper's form)");
+      "per_decision: U = I / I_max - d / d_max - cost.turn_share theta / pi - time terms over the "
+      "decision's candidates (no scale to calibrate); gain_scale: U = gain_scale * I - cost (the "
+      "paper's form)");
     v("worth_fraction", worth_fraction,
       "a candidate is worth flying to when its gain per metre reaches this share of a new-surface frame "
       "(every ray meets new surface at the hull offset) per frame spacing");

@@ -151,7 +151,8 @@ TEST(ConfigIo, WrongEvaluationListsTheValidNames) {
             "m.yaml:2: gain.screen_ray_stride = 0: must be in [1, 4096]");
   EXPECT_EQ(errorOf("cost:\n  time_terms: table\n"),
             "m.yaml:2: cost.time_terms = \"table\": must be one of shares, distance_units");
-  EXPECT_EQ(errorOf("cost:\n  turn_share: -0.5\n"), "m.yaml:2: cost.turn_share = -0.5: must be in [0, 100]");
+  EXPECT_EQ(errorOf("cost:\n  turn_share: -0.5\n"),
+            "m.yaml:2: cost.turn_share = -0.5: must be in [0, 100]");
   EXPECT_EQ(errorOf("cost:\n  turn_share: 2\n"), "(no error)");  // docs/model.md 31
 }
 

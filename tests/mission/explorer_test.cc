@@ -349,7 +349,6 @@ TEST(Explorer, AScreenThatRechecksEveryCandidateIsTheExhaustiveDecision) {
   }
 }
 
-// With the default screen, the re-checked candidates (the 12 best screened utilities and the 3
 // The default balance (docs/model.md 20 and 31), from each candidate's own reported figures:
 // U = I / I_max - d / d_max - turn_share theta / pi (d_max at least one frame spacing; no time
 // terms this early). And a larger turn weight never chooses a sharper turn: with the same
@@ -389,6 +388,7 @@ TEST(Explorer, ThePerDecisionUtilityWeighsTheTurnByTurnShare) {
   EXPECT_LE(chosen_turn_rad[1], chosen_turn_rad[0]);
 }
 
+// With the default screen, the re-checked candidates (the 12 best screened utilities and the 3
 // largest screened gains: 12 to 15 of them) carry their exact gain, the same as the exhaustive
 // decision's for the same candidate, and come first; the others carry the screen's estimate.
 TEST(Explorer, TheScreenedDecisionChoosesAmongExactGains) {
