@@ -15,32 +15,13 @@
 #include <gtest/gtest.h>
 
 #include "tests/cli/run_vantage.h"
+#include "tests/temp_dir.h"
 
 namespace replan_test {
 
-// The folders tempDir made, removed when the test program that made them ends (kept when
-// VANTAGE_KEEP_TEST_DIRS is set, to look into a failure).
-struct TempDirs {
-  pid_t owner = ::getpid();
-  std::vector<std::filesystem::path> made;
-  ~TempDirs() {
-    if (::getpid() != owner || std::getenv("VANTAGE_KEEP_TEST_DIRS") != nullptr) return;
-    std::error_code ec;
-    for (const auto& p : made) std::filesystem::remove_all(p, ec);
-  }
-};
-inline TempDirs& tempDirs() {
-  static TempDirs dirs;
-  return dirs;
-}
-
+// A fresh folder, removed when the test program ends (tests/temp_dir.h).
 inline std::string tempDir(const std::string& name) {
-  const std::filesystem::path p =
-      std::filesystem::temp_directory_path() / ("vantage_replan_" + std::to_string(::getpid()) + "_" + name);
-  std::filesystem::remove_all(p);
-  std::filesystem::create_directories(p);
-  tempDirs().made.push_back(p);
-  return p.string();
+  return vantage_test::freshTempDir("replan", name);
 }
 
 inline std::string writeFile(const std::string& path, const std::string& text) {

@@ -1,10 +1,6 @@
 // A closed generated building seen by the simulated camera: nothing inside it is carved.
 
-#include <unistd.h>
-
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -14,6 +10,7 @@
 #include "io/map_io.h"
 #include "io/mesh_io.h"
 #include "tests/cli/run_vantage.h"
+#include "tests/temp_dir.h"
 
 namespace vantage {
 namespace {
@@ -26,8 +23,7 @@ TEST(ClosedScene, TheDefaultMissionCarvesNothingInsideASilo) {
   spec.shape = "cylinder";
   spec.length_m = spec.width_m = 10;
   spec.height_m = 30;
-  const std::string dir = testing::TempDir() + "/closed_scene_" + std::to_string(::getpid());
-  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  const std::string dir = vantage_test::freshTempDir("examples", "closed_scene");
   io::writePlyMesh(dir + "/silo.ply", scenegen::makeScene(spec));
   const Outcome run =
       runVantage("simulate --scene " + dir + "/silo.ply --views 10 -q --out " + dir + "/out");
@@ -53,7 +49,6 @@ TEST(ClosedScene, TheDefaultMissionCarvesNothingInsideASilo) {
   }
   EXPECT_GT(inside, 4000);
   EXPECT_EQ(carved, 0);
-  std::system(("rm -rf " + dir).c_str());
 }
 
 }  // namespace

@@ -1,8 +1,5 @@
 // vantage_generate_scene as an operator runs it: exit codes, messages, and the file it leaves.
 
-#include <unistd.h>
-
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -11,6 +8,7 @@
 
 #include "io/scene.h"
 #include "tests/cli/run_vantage.h"
+#include "tests/temp_dir.h"
 
 namespace {
 
@@ -18,11 +16,7 @@ Outcome runGenerator(const std::string& args) {
   return runProgram(VANTAGE_GENERATOR_BINARY, args, std::string());
 }
 
-std::string folder() {
-  const std::string dir = testing::TempDir() + "/generate_scene_" + std::to_string(::getpid());
-  std::system(("mkdir -p " + dir).c_str());
-  return dir;
-}
+std::string folder() { return vantage_test::freshTempDir("examples", "generate_scene"); }
 
 std::string contents(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -40,7 +34,6 @@ TEST(GenerateScene, WritesTheShapeAndSaysWhatItReadBack) {
   EXPECT_EQ(r.out, "cylinder: 12.000 x 8.000 x 20.000 m, 192 triangles, " + path + "\n");
   const vantage::io::Scene scene = vantage::io::loadScene(path);
   EXPECT_EQ(scene.mesh.triangles.size(), 192u);
-  std::system(("rm -rf " + dir).c_str());
 }
 
 // A bad field: exit 2, the field, the value and the rule named, and a file already at --out kept.
@@ -62,7 +55,6 @@ TEST(GenerateScene, ABadFieldExitsTwoNamingItAndKeepsTheFileThere) {
                      "tower, gable, cylinder, bridge"),
       std::string::npos)
       << shape.out;
-  std::system(("rm -rf " + dir).c_str());
 }
 
 TEST(GenerateScene, AnOutputThatCannotBeWrittenExitsThreeNamingThePath) {

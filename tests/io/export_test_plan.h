@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "mission/mission_plan.h"
+#include "tests/temp_dir.h"
 
 namespace vantage::io::test {
 
@@ -99,25 +100,9 @@ inline std::string readText(const std::string& path) {
 
 inline std::string formatsDir() { return VANTAGE_FORMATS_DIR; }
 
-// A fresh folder under $TMPDIR (or /tmp), removed when the test program exits.
+// A fresh folder, removed when the test program ends (tests/temp_dir.h).
 inline std::string tempDir(const std::string& name) {
-  struct Cleanup {
-    std::vector<std::string> dirs;
-    ~Cleanup() {
-      std::error_code ec;
-      for (const std::string& d : dirs) std::filesystem::remove_all(d, ec);
-    }
-  };
-  static Cleanup cleanup;
-  const std::string dir = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") +
-                          "/vantage_io_" + name + "_" + std::to_string(::getpid());
-  std::error_code ec;
-  if (std::find(cleanup.dirs.begin(), cleanup.dirs.end(), dir) == cleanup.dirs.end()) {
-    std::filesystem::remove_all(dir, ec);  // a stale folder of an earlier process with our pid
-    cleanup.dirs.push_back(dir);
-  }
-  std::filesystem::create_directories(dir, ec);
-  return dir;
+  return vantage_test::freshTempDir("io", name);
 }
 
 inline std::vector<std::string> splitLines(const std::string& text) {
