@@ -27,7 +27,7 @@ vantage_test_program(geometry_tests geometry vantage::geometry)
 vantage_test_program(mission_tests mission vantage::mission)
 vantage_test_program(io_tests io vantage::io nlohmann_json::nlohmann_json yaml-cpp assimp::assimp)
 vantage_test_program(cli_tests cli vantage::io nlohmann_json::nlohmann_json)
-vantage_test_program(examples_tests examples vantage::scenegen vantage::io)
+vantage_test_program(examples_tests examples vantage::scenegen vantage::io nlohmann_json::nlohmann_json)
 if(TARGET examples_tests)
   target_compile_definitions(examples_tests PRIVATE
     VANTAGE_GENERATOR_BINARY="$<TARGET_FILE:vantage_generate_scene>")
