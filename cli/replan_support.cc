@@ -223,6 +223,7 @@ nlohmann::json candidateJson(const mission::RankedCandidate& c) {
                {"total", c.cost.total}};
   j["utility"] = c.utility;
   j["gain_exact"] = c.gain_exact;  // false: gain.evaluation's screen estimate (not choosable)
+  j["below_gain_floor"] = c.below_gain_floor;  // true: under gain.min_gain_share (not choosable)
   j["return_time_s"] = c.return_time_s;
   return j;
 }

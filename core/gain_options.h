@@ -36,6 +36,10 @@ struct GainOptions {
   // (MissionOptions::stop_when_explored). 0.0001: a new voxel per 3 m flown (docs/model.md 27;
   // 0.0003, one per metre, until the no-return evidence took the air's gain away).
   double worth_fraction = 0.0001;
+  // The gain floor (docs/model.md 32): a candidate other than the start whose gain is below this
+  // share of I_max (the decision's largest gain) is not chosen while another reaches it; 0: off,
+  // every candidate competes (the paper). Not for the baselines.
+  double min_gain_share = 0.0;
   double gain_scale = 0.3;                     // with balance gain_scale (docs/model.md)
   // How the candidates' gains are evaluated (docs/model.md 23): "exhaustive" every predicted
   // frame and ray of every candidate; "screened" first a screen of every candidate (the rays of
@@ -86,6 +90,7 @@ struct GainOptions {
     if (balance != "per_decision" && balance != "gain_scale")
       failOption("gain.balance", balance, "must be one of per_decision, gain_scale");
     requireOpenRange("gain.worth_fraction", worth_fraction, 0.0, 1.0);
+    requireRange("gain.min_gain_share", min_gain_share, 0.0, 1.0);
     if (evaluation != "screened" && evaluation != "exhaustive" && evaluation != "checked")
       failOption("gain.evaluation", evaluation, "must be one of screened, exhaustive, checked");
     requireRange("gain.screen_ray_stride", screen_ray_stride, 1, 4096);
@@ -117,6 +122,10 @@ struct GainOptions {
     v("worth_fraction", worth_fraction,
       "a candidate is worth flying to when its gain per metre reaches this share of a new-surface frame "
       "(every ray meets new surface at the hull offset) per frame spacing");
+    v("min_gain_share", min_gain_share,
+      "a candidate whose gain is below this share of the decision's largest is not chosen while "
+      "another "
+      "reaches it: fewer views of little gain, more turns back (docs/model.md 32); 0: off");
     v("evaluation", evaluation,
       "screened: every candidate screened (sparser rays and frames), the best re-checked exactly and only those "
       "chosen (docs/model.md 23); exhaustive: every frame and ray of every candidate; checked: screened, and "

@@ -452,7 +452,22 @@ struct Explorer::Impl {
         for (int k = 0; k < std::min<int>(count, static_cast<int>(order.size())); ++k)
           pick[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 1;
       };
-      takeBest(config.gain.screen_recheck, [&](int a, int b) { return cands[a].utility > cands[b].utility; });
+      // With a gain floor only the candidates above it can be chosen (while any is), so those
+      // above half of it by the screen come first: the screen's share of a gain can err by a
+      // third and more (an exact share of 0.54 screened at 0.38 in the floor's test).
+      double floor = -1;
+      if (gainFloorApplies()) {
+        double screen_max = 0;
+        for (const int i : order)
+          screen_max = std::max(screen_max, cands[static_cast<std::size_t>(i)].gain);
+        floor = 0.5 * config.gain.min_gain_share * screen_max;
+      }
+      takeBest(config.gain.screen_recheck, [&](int a, int b) {
+        const bool below_a = belowGainFloor(cands[a], floor),
+                   below_b = belowGainFloor(cands[b], floor);
+        if (below_a != below_b) return below_b;
+        return cands[a].utility > cands[b].utility;
+      });
       takeBest(config.gain.screen_recheck_gain, [&](int a, int b) { return cands[a].gain > cands[b].gain; });
       std::vector<int> recheck;
       for (int i = 0; i < n; ++i)
@@ -718,19 +733,50 @@ struct Explorer::Impl {
       d.others_valid += c.is_home ? 0 : 1;
       if (!c.gain_exact) continue;  // only an exact gain can be chosen (GainOptions::evaluation)
       d.best_gain = std::max(d.best_gain, c.gain);
-      if (d.best < 0 || c.utility > d.cands[d.best].utility) d.best = i;
     }
+    d.best = choose(d.cands);
     d.timing.rank_s = wallSince(t0);
     if (!shadow.empty()) {
-      int best = -1;
-      for (int i = 0; i < static_cast<int>(shadow.size()); ++i)
-        if (shadow[i].valid && (best < 0 || shadow[i].utility > shadow[best].utility)) best = i;
+      const int best = choose(shadow);
       d.timing.exhaustive_compared = best >= 0 && d.best >= 0;
       d.timing.exhaustive_same_choice = best == d.best;
       if (d.timing.exhaustive_compared)
         d.timing.exhaustive_utility_gap = shadow[best].utility - shadow[d.best].utility;
     }
     return d;
+  }
+
+  // The gain floor (GainOptions::min_gain_share, docs/model.md 32): the gain below which a
+  // candidate other than the start is not chosen, the share of the largest exact gain, while any
+  // such candidate reaches it; -1 when there is none (off, a baseline, or none reaches it).
+  double gainFloor(const std::vector<Scored>& cands) const {
+    if (!gainFloorApplies()) return -1;
+    double largest = 0;
+    for (const Scored& c : cands)
+      if (c.valid && c.gain_exact) largest = std::max(largest, c.gain);
+    const double floor = config.gain.min_gain_share * largest;
+    for (const Scored& c : cands)
+      if (c.valid && c.gain_exact && !c.is_home && c.gain >= floor) return floor;
+    return -1;
+  }
+  bool gainFloorApplies() const {
+    return config.gain.min_gain_share > 0 && !gain_model->isBaseline();
+  }
+  static bool belowGainFloor(const Scored& c, double floor) {
+    return floor >= 0 && !c.is_home && c.gain < floor;
+  }
+
+  // The chosen candidate: the largest utility among the valid ones with an exact gain that are
+  // not below the gain floor; -1 when none is valid.
+  int choose(const std::vector<Scored>& cands) const {
+    const double floor = gainFloor(cands);
+    int best = -1;
+    for (int i = 0; i < static_cast<int>(cands.size()); ++i) {
+      const Scored& c = cands[static_cast<std::size_t>(i)];
+      if (!c.valid || !c.gain_exact || belowGainFloor(c, floor)) continue;
+      if (best < 0 || c.utility > cands[static_cast<std::size_t>(best)].utility) best = i;
+    }
+    return best;
   }
 
   // MissionOptions::stop_when_explored: candidates remain but none is worth flying to.
@@ -1049,9 +1095,11 @@ Decision Explorer::decideNext(const VehicleState& state) {
                                        std::to_string(d.out_of_time) +
                                        " dropped by the return guarantee (home out of time)";
   }
+  const double floor = m.gainFloor(d.cands);  // as choose() reads it
   for (const Scored& c : d.cands) {
     if (!c.valid) continue;
     RankedCandidate r;
+    r.below_gain_floor = Impl::belowGainFloor(c, floor);
     r.pose = c.pose;
     r.is_home = c.is_home;
     r.path_m = c.path.points_m;
@@ -1064,10 +1112,14 @@ Decision Explorer::decideNext(const VehicleState& state) {
     r.gain_exact = c.gain_exact;
     out.ranked.push_back(std::move(r));
   }
-  // Exact gains first (only they can be chosen), each part best utility first.
-  std::stable_sort(out.ranked.begin(), out.ranked.end(), [](const RankedCandidate& a, const RankedCandidate& b) {
-    return a.gain_exact != b.gain_exact ? a.gain_exact : a.utility > b.utility;
-  });
+  // Exact gains first (only they can be chosen), then those above the gain floor, each part best
+  // utility first: the first is the choice.
+  std::stable_sort(out.ranked.begin(), out.ranked.end(),
+                   [](const RankedCandidate& a, const RankedCandidate& b) {
+                     if (a.gain_exact != b.gain_exact) return a.gain_exact;
+                     if (a.below_gain_floor != b.below_gain_floor) return !a.below_gain_floor;
+                     return a.utility > b.utility;
+                   });
   if (out.status == DecisionStatus::OutOfTime) out.ranked.clear();  // home now: no view to fly to
   out.wall_s = wallSince(wall0) - d.timing.exhaustive_score_s;  // without a check's shadow
   return out;

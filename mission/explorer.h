@@ -164,6 +164,9 @@ struct RankedCandidate {
   // The gain over every predicted frame and ray; false: the estimate of gain.evaluation's screen
   // (a candidate that could not win), and so its utility too.
   bool gain_exact = true;
+  // Below gain.min_gain_share of the decision's largest gain while another candidate is above it:
+  // not chosen (docs/model.md 32).
+  bool below_gain_floor = false;
 };
 
 struct Decision {

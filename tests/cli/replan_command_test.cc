@@ -442,6 +442,7 @@ TEST(Replanning, RenderIntegrateNextEndToEnd) {
   EXPECT_FALSE(j.at("time_cost_active").get<bool>());
   EXPECT_LT(j.at("decision_wall_s").get<double>(), 5.0);
   EXPECT_TRUE(v.at("gain_exact").get<bool>());
+  EXPECT_FALSE(v.at("below_gain_floor").get<bool>());  // gain.min_gain_share 0: off
   // Every valid view: the exact gains first (gain.evaluation screened re-checks the 12 best
   // screened utilities and the 3 largest screened gains), then the screen's estimates.
   const Outcome all = runVantage("next --map " + dir + "/map --mission " + mission + " --state " + dir +

@@ -35,6 +35,7 @@ TEST(ConfigIo, DefaultsMatchTheModel) {
   EXPECT_EQ(c.cost.distance_weight_per_m, 1000.0);
   EXPECT_EQ(c.cost.turn_weight_per_rad, 30000.0);
   EXPECT_EQ(c.cost.turn_share, 1.0);  // docs/model.md 31: the default balance as it was
+  EXPECT_EQ(c.gain.min_gain_share, 0.0);  // docs/model.md 32: no gain floor
   EXPECT_EQ(c.cost.obstacle_below_weight_min, 5000.0);
   EXPECT_EQ(c.cost.obstacle_below_weight_max, 6000.0);
   EXPECT_EQ(c.cost.start_distance_weight_max_per_m, 12000.0);
@@ -154,6 +155,9 @@ TEST(ConfigIo, WrongEvaluationListsTheValidNames) {
   EXPECT_EQ(errorOf("cost:\n  turn_share: -0.5\n"),
             "m.yaml:2: cost.turn_share = -0.5: must be in [0, 100]");
   EXPECT_EQ(errorOf("cost:\n  turn_share: 2\n"), "(no error)");  // docs/model.md 31
+  EXPECT_EQ(errorOf("gain:\n  min_gain_share: 1.5\n"),
+            "m.yaml:2: gain.min_gain_share = 1.5: must be in [0, 1]");
+  EXPECT_EQ(errorOf("gain:\n  min_gain_share: 0.25\n"), "(no error)");  // docs/model.md 32
 }
 
 TEST(ConfigIo, ValidationWithoutAFileHasNoPrefix) {
@@ -255,7 +259,7 @@ std::string oneKey(const std::string& path, const std::string& value) {
 
 TEST(ConfigIo, EveryNumericOptionRefusesNonFiniteAndAbsurdValuesWithItsLine) {
   const auto fields = numericFields();
-  ASSERT_EQ(fields.size(), 70u);  // a new option joins this test by itself; update the count
+  ASSERT_EQ(fields.size(), 71u);  // a new option joins this test by itself; update the count
   for (const auto& [path, type] : fields) {
     for (const char* v : {".inf", "-.inf", ".nan", "1e308", "-1e308", "1e15", "-1e15"}) {
       const std::string value = type == 'v' ? std::string("[") + v + ", " + v + ", " + v + "]" : v;

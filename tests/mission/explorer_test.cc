@@ -388,6 +388,56 @@ TEST(Explorer, ThePerDecisionUtilityWeighsTheTurnByTurnShare) {
   EXPECT_LE(chosen_turn_rad[1], chosen_turn_rad[0]);
 }
 
+// The gain floor (docs/model.md 32): set just above the gain share of the candidate the utility
+// alone would choose, the decision chooses the best utility among the candidates whose gain
+// reaches the floor, recomputed here from the same candidates' gains and utilities (the floor
+// changes neither), ranks it first, and flags and ranks last exactly those below it. The screened
+// decision chooses the same. Fails when the floor is ignored: the choice would be the first.
+TEST(Explorer, TheGainFloorChoosesTheBestUtilityAmongTheGainsAboveIt) {
+  Config c = smallConfig();
+  c.gain.evaluation = "exhaustive";
+  VehicleState state;
+  state.position_m = Eigen::Vector3d(0, -10.5, 6);
+  state.direction_of_motion = Eigen::Vector3d(1, 0, 0);
+  auto decide = [&](const Config& config) {
+    Explorer e(config, halfSeenMap(config), 2);
+    return e.decideNext(state);
+  };
+  const Decision free = decide(c);
+  ASSERT_EQ(free.status, DecisionStatus::Ok) << free.message;
+  ASSERT_GT(free.ranked.size(), 10u);
+  double largest = 0;
+  for (const RankedCandidate& r : free.ranked) largest = std::max(largest, r.gain);
+  for (const RankedCandidate& r : free.ranked) EXPECT_FALSE(r.below_gain_floor);
+  const double share = free.ranked[0].gain / largest;
+  ASSERT_LT(share, 0.9) << "the utility's choice holds I_max here: nothing for a floor to change";
+  c.gain.min_gain_share = share + 0.05;
+  const RankedCandidate* expected = nullptr;
+  for (const RankedCandidate& r : free.ranked)
+    if (r.gain >= c.gain.min_gain_share * largest && (!expected || r.utility > expected->utility))
+      expected = &r;
+  ASSERT_NE(expected, nullptr);
+  const Decision floored = decide(c);
+  ASSERT_EQ(floored.status, DecisionStatus::Ok) << floored.message;
+  ASSERT_EQ(floored.ranked.size(), free.ranked.size());
+  EXPECT_EQ(floored.ranked[0].pose.position_m, expected->pose.position_m);
+  EXPECT_NE(floored.ranked[0].pose.position_m, free.ranked[0].pose.position_m);
+  EXPECT_EQ(floored.ranked[0].utility, expected->utility);
+  bool below_seen = false;
+  for (const RankedCandidate& r : floored.ranked) {
+    EXPECT_EQ(r.below_gain_floor, r.gain < c.gain.min_gain_share * largest) << r.gain;
+    if (below_seen) {
+      EXPECT_TRUE(r.below_gain_floor) << "a candidate above the floor ranked after one below it";
+    }
+    below_seen = below_seen || r.below_gain_floor;
+  }
+  EXPECT_TRUE(below_seen);
+  c.gain.evaluation = "screened";
+  const Decision screened = decide(c);
+  ASSERT_EQ(screened.status, DecisionStatus::Ok) << screened.message;
+  EXPECT_EQ(screened.ranked[0].pose.position_m, expected->pose.position_m);
+}
+
 // With the default screen, the re-checked candidates (the 12 best screened utilities and the 3
 // largest screened gains: 12 to 15 of them) carry their exact gain, the same as the exhaustive
 // decision's for the same candidate, and come first; the others carry the screen's estimate.
