@@ -123,8 +123,7 @@ struct GainOptions {
       "a candidate is worth flying to when its gain per metre reaches this share of a new-surface frame "
       "(every ray meets new surface at the hull offset) per frame spacing");
     v("min_gain_share", min_gain_share,
-      "a candidate whose gain is below this share of the decision's largest is not chosen while "
-      "another "
+      "a candidate whose gain is below this share of the decision's largest is not chosen while another "
       "reaches it: fewer views of little gain, more turns back (docs/model.md 32); 0: off");
     v("evaluation", evaluation,
       "screened: every candidate screened (sparser rays and frames), the best re-checked exactly and only those "
