@@ -731,9 +731,8 @@ struct Explorer::Impl {
       if (!c.valid) continue;
       ++d.reachable;
       d.others_valid += c.is_home ? 0 : 1;
-      if (!c.gain_exact) continue;  // only an exact gain can be chosen (GainOptions::evaluation)
-      d.best_gain = std::max(d.best_gain, c.gain);
     }
+    d.best_gain = largestExactGain(d.cands);
     d.best = choose(d.cands);
     d.timing.rank_s = wallSince(t0);
     if (!shadow.empty()) {
@@ -746,15 +745,21 @@ struct Explorer::Impl {
     return d;
   }
 
+  // The largest exact gain among the valid candidates (only an exact gain can be chosen,
+  // GainOptions::evaluation); 0 when there is none.
+  static double largestExactGain(const std::vector<Scored>& cands) {
+    double largest = 0;
+    for (const Scored& c : cands)
+      if (c.valid && c.gain_exact) largest = std::max(largest, c.gain);
+    return largest;
+  }
+
   // The gain floor (GainOptions::min_gain_share, docs/model.md 32): the gain below which a
   // candidate other than the start is not chosen, the share of the largest exact gain, while any
   // such candidate reaches it; -1 when there is none (off, a baseline, or none reaches it).
   double gainFloor(const std::vector<Scored>& cands) const {
     if (!gainFloorApplies()) return -1;
-    double largest = 0;
-    for (const Scored& c : cands)
-      if (c.valid && c.gain_exact) largest = std::max(largest, c.gain);
-    const double floor = config.gain.min_gain_share * largest;
+    const double floor = config.gain.min_gain_share * largestExactGain(cands);
     for (const Scored& c : cands)
       if (c.valid && c.gain_exact && !c.is_home && c.gain >= floor) return floor;
     return -1;

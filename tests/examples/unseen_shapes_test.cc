@@ -9,7 +9,6 @@
 #include <fstream>
 #include <functional>
 #include <string>
-#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -33,7 +32,7 @@ TriangleMesh generated(const std::string& shape, double length_m, double width_m
   return scenegen::makeScene(spec);
 }
 
-// Two boxes, 10 x 10 x 8 m and 8 x 8 x 15 m, 15 m of open ground between them.
+// Two boxes, 10 x 10 x 8 m and 8 x 8 x 15 m, 17 m of open ground between them.
 TriangleMesh twoBlocks() {
   TriangleMesh a = generated("box", 10, 10, 8), b = generated("box", 8, 8, 15);
   for (auto& v : a.vertices_m) v.x() -= 14.0f;
