@@ -34,7 +34,9 @@ double safeRadiusM(double voxel_size_m) { return std::ldexp(voxel_size_m, 18); }
 
 Eigen::Vector3d pullIn(const Eigen::Vector3d& origin, const Eigen::Vector3d& p, double radius_m) {
   const Eigen::Vector3d d = p - origin;
-  const double r = d.norm();
+  const double r2 = d.squaredNorm();
+  if (r2 <= 0.25 * radius_m * radius_m) return p;  // well within: no square root (the same result)
+  const double r = std::sqrt(r2);
   return r > radius_m ? Eigen::Vector3d(origin + d * (0.5 * radius_m / r)) : p;
 }
 
@@ -50,6 +52,7 @@ MapUpdater::MapUpdater(const MapOptions& map, const CameraOptions& camera)
   map_.validate();
   camera_.validate();
   focal_px_ = camera_.modelFocalPx();
+  depth_model_ = DepthModel(camera_.sigma_img_px, focal_px_, map_.sigma_max_sq_m2);
   hit_log_odds_ = logit(map_.prob_hit);
   miss_log_odds_ = logit(map_.prob_miss);
   clamp_min_ = logit(map_.clamp_min);
@@ -363,14 +366,13 @@ void MapUpdater::updateSurface(VoxelGrid& grid, std::int64_t i, const Eigen::Vec
   const std::int32_t s = grid.ensureSlot(i);
   const Eigen::Vector3d x = grid.center(i);
   const int nv = grid.numViews(s);
-  const double sig_img = camera_.sigma_img_px, smax = map_.sigma_max_sq_m2;
   infos_.clear();
   infos_.push_back(grid.information(s));
   if (nv == 0) {
-    infos_.push_back(singleViewInformation(x, c_k, sig_img, focal_px_, smax));
+    infos_.push_back(singleViewInformation(x, c_k, depth_model_));
   } else {
     for (int k = 0; k < nv; ++k)
-      infos_.push_back(pairInformation(x, grid.view(s, k).cast<double>(), c_k, sig_img, focal_px_, smax));
+      infos_.push_back(pairInformation(x, grid.view(s, k).cast<double>(), c_k, depth_model_));
   }
   const CiResult r = fuseCovarianceIntersectionInfo(infos_);
   grid.setCovariance(s, r.covariance);

@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 
 #include "core/camera.h"
+#include "core/depth_uncertainty.h"
 #include "core/frame.h"
 #include "core/voxel_grid.h"
 
@@ -68,6 +69,7 @@ class MapUpdater {
   MapOptions map_;
   CameraOptions camera_;
   double focal_px_;
+  DepthModel depth_model_;  // Eq. 6-12's constants of this camera, once (not per pair)
   float hit_log_odds_, miss_log_odds_, clamp_min_, clamp_max_;
 
   // Scratch, reused across frames (sized to the grid on first use).
