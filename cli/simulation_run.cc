@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <ostream>
+#include <thread>
 
 #include "io/atomic_file.h"
 #include "io/config_io.h"
@@ -56,6 +57,9 @@ SimulationOutcome runSimulation(const mission::Config& config, const io::Scene& 
                                 const std::function<void(const mission::Progress&)>& on_view,
                                 bool report) {
   io::SimulatedSensor sensor(scene.mesh, config.camera, config.mission.seed);
+  // The flight's frames rendered while the one before is integrated, with a second core (threads
+  // 0: all cores).
+  sensor.setRenderAhead(threads > 1 || (threads <= 0 && std::thread::hardware_concurrency() > 1));
   io::checkStartOutsideScene(sensor.renderer(), config.mission.start_m);
   io::OutputFolder folder(out_dir);  // the whole set at the end, or the previous one
   const std::string& dir = folder.path();

@@ -1,5 +1,7 @@
 #include "io/sim_sensor.h"
 
+#include <system_error>
+
 #include "core/check.h"
 #include "core/error.h"
 
@@ -21,8 +23,94 @@ SimulatedSensor::SimulatedSensor(const TriangleMesh& mesh, const CameraOptions& 
   camera_.validate();
 }
 
+SimulatedSensor::~SimulatedSensor() { stopAhead(); }
+
+DepthFrame SimulatedSensor::render(const Pose& pose, std::uint64_t n) const {
+  return renderer_.render(pose, camera_, camera_.render_image_size_px, splitmix64(seed_ + n));
+}
+
+void SimulatedSensor::setRenderAhead(bool on) {
+  if (!on) stopAhead();
+  render_ahead_ = on;
+}
+
+void SimulatedSensor::stopAhead() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  if (ahead_thread_.joinable()) ahead_thread_.join();
+  ahead_poses_.clear();
+  ready_.clear();
+  ahead_next_ = 0;
+  stop_ = ahead_done_ = false;
+  ahead_failure_ = nullptr;
+}
+
+void SimulatedSensor::expect(const std::vector<Pose>& poses) {
+  stopAhead();
+  if (!render_ahead_ || poses.empty()) return;
+  ahead_poses_ = poses;
+  ahead_first_n_ = frame_count_;
+  try {
+    ahead_thread_ = std::thread([this] {
+      try {
+        for (std::size_t k = 0; k < ahead_poses_.size(); ++k) {
+          {
+            std::unique_lock<std::mutex> lock(mutex_);
+            changed_.wait(lock, [&] { return stop_ || ready_.size() < kFramesAhead; });
+            if (stop_) return;
+          }
+          DepthFrame f = render(ahead_poses_[k], ahead_first_n_ + k);
+          {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            ready_.push_back(std::move(f));
+          }
+          changed_.notify_all();
+        }
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        ahead_failure_ = std::current_exception();
+      }
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        ahead_done_ = true;
+      }
+      changed_.notify_all();
+    });
+  } catch (const std::system_error&) {  // no thread to be had: each frame rendered when taken
+    ahead_poses_.clear();
+  }
+}
+
 bool SimulatedSensor::frameAt(const Pose& pose, double /*t_s*/, DepthFrame& out) {
-  out = renderer_.render(pose, camera_, camera_.render_image_size_px, splitmix64(seed_ + frame_count_));
+  const bool expected = ahead_next_ < ahead_poses_.size() &&
+                        frame_count_ == ahead_first_n_ + ahead_next_ &&
+                        pose.position_m == ahead_poses_[ahead_next_].position_m &&
+                        pose.yaw_rad == ahead_poses_[ahead_next_].yaw_rad &&
+                        pose.pitch_rad == ahead_poses_[ahead_next_].pitch_rad;
+  if (expected) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return !ready_.empty() || ahead_done_; });
+    if (!ready_.empty()) {
+      out = std::move(ready_.front());
+      ready_.pop_front();
+      lock.unlock();
+      changed_.notify_all();
+      ++ahead_next_;
+      ++frame_count_;
+      ++taken_ahead_;
+      return true;
+    }
+    const std::exception_ptr failure = ahead_failure_;
+    lock.unlock();
+    stopAhead();
+    if (failure) std::rethrow_exception(failure);
+  } else if (!ahead_poses_.empty()) {
+    stopAhead();  // the flight changed its plan: the frames rendered ahead are not taken
+  }
+  out = render(pose, frame_count_);
   ++frame_count_;
   return true;
 }

@@ -237,6 +237,7 @@ struct Explorer::Impl {
     return std::make_unique<MapRouter>(config, geofence_m, grid);
   }
 
+  std::vector<Pose> expected_poses;  // fly()'s, reused
   void integrateAt(const Pose& pose, double t) {
     if (sensor->frameAt(pose, t, frame)) updater.integrate(grid, frame);
   }
@@ -259,6 +260,11 @@ struct Explorer::Impl {
     while (path.points_m.size() >= 2) {
       std::vector<std::int64_t> watch = freeVoxelsNear(grid, path, clearance());
       const auto samples = samplePath(path, config.mission, config.camera.frame_rate_hz, t, axis_xy, pitch_rad);
+      if (sensor) {  // the frames of this leg, for a source that can prepare them
+        expected_poses.clear();
+        for (std::size_t k = 1; k < samples.size(); ++k) expected_poses.push_back(samples[k].pose);
+        sensor->expect(expected_poses);
+      }
       bool rerouted = false;
       for (std::size_t k = 1; k < samples.size(); ++k) {  // sample 0 is where we already are
         integrateAt(samples[k].pose, samples[k].t_s);
@@ -294,6 +300,7 @@ struct Explorer::Impl {
         break;
       }
     }
+    if (sensor) sensor->expect({});  // nothing left rendering ahead beside the next decision
     const Eigen::Vector3d d = f.flown.finalDirection();
     if (d.norm() > 0) direction = d;
     position_m = f.flown.points_m.back();

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -124,6 +125,13 @@ TEST(SimulateCommand, TheObservedSurfaceNeverFallsBelowItsPeak) {
   EXPECT_GT(peak, 0.3);
 }
 
+std::string bytesOf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Two threads score the candidates and render the flight's frames ahead
+// (SimulatedSensor::setRenderAhead); one does neither: the same mission and the same map.
 TEST(SimulateCommand, SameSeedSameMetricsApartFromTiming) {
   const std::string a = testing::TempDir() + "/sim_s1", b = testing::TempDir() + "/sim_s2";
   ASSERT_EQ(runVantage("simulate " + kSmall + " --views 3 --threads 2 --out " + a).code, 0);
@@ -137,6 +145,9 @@ TEST(SimulateCommand, SameSeedSameMetricsApartFromTiming) {
       EXPECT_EQ(ma[i][c], mb[i][c]) << ma[0][c] << " row " << i;
     }
   }
+  const std::string map_a = bytesOf(a + "/map.vmap");
+  EXPECT_GT(map_a.size(), 1000u);
+  EXPECT_TRUE(map_a == bytesOf(b + "/map.vmap"));
 }
 
 TEST(SimulateCommand, ShortTimeLimitReturnsHomeBeforeTheLimit) {

@@ -1,6 +1,7 @@
 #include "io/sim_camera.h"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -204,6 +205,70 @@ TEST(SimulatedSensor, FramesAreRepeatableWithTheSeed) {
   EXPECT_EQ(fa.depth_m, fb.depth_m);   // same seed, same frame index
   EXPECT_NE(fa.depth_m, fa2.depth_m);  // the next frame gets fresh noise
   EXPECT_EQ(a.framesRendered(), 2u);
+}
+
+// SimulatedSensor::setRenderAhead: the frames taken are those of a sensor without it, call for
+// call, whether the flight keeps to its expectation, leaves it (a replan) or starts a new one;
+// with depth noise on, so that each frame's index matters as much as its pose.
+TEST(SimulatedSensor, FramesRenderedAheadAreTheFramesRenderedWhenTaken) {
+  CameraOptions camera;
+  camera.render_image_size_px = 24;
+  camera.depth_noise = true;
+  const TriangleMesh mesh = boxMesh({-2, -2, 0}, {2, 2, 3});
+  SimulatedSensor plain(mesh, camera, 11), ahead(mesh, camera, 11);
+  ahead.setRenderAhead(true);
+  std::vector<Pose> leg, other;
+  for (int k = 0; k < 10; ++k) leg.push_back(pose(-8.0 + 0.5 * k, -6, 4, 30.0 + 3 * k, 45));
+  for (int k = 0; k < 6; ++k) other.push_back(pose(6, -6.0 + k, 5, 120.0 + 5 * k, 40));
+  DepthFrame a, b;
+  int calls = 0, equal = 0;
+  auto take = [&](const Pose& p) {
+    ASSERT_TRUE(plain.frameAt(p, 0.0, a));
+    ASSERT_TRUE(ahead.frameAt(p, 0.0, b));
+    EXPECT_EQ(a.depth_m, b.depth_m) << "call " << calls;
+    ++calls;
+    equal += a.depth_m == b.depth_m;
+  };
+  ahead.expect(leg);
+  for (int k = 0; k < 10; ++k) take(leg[k]);  // the whole leg
+  ahead.expect(leg);
+  for (int k = 0; k < 4; ++k) take(leg[k]);    // a replan after four frames ...
+  for (int k = 0; k < 2; ++k) take(other[k]);  // ... elsewhere, not announced
+  ahead.expect(std::vector<Pose>(other.begin() + 2, other.end()));
+  for (int k = 2; k < 6; ++k) take(other[k]);
+  EXPECT_EQ(equal, 20);
+  EXPECT_EQ(plain.framesRendered(), 20u);
+  EXPECT_EQ(ahead.framesRendered(), 20u);
+  // Taken ahead: the whole first leg, four of the second, the four of the last expectation.
+  EXPECT_EQ(ahead.framesTakenAhead(), 18u);
+  EXPECT_EQ(plain.framesTakenAhead(), 0u);
+  // An expectation never taken, then the sensor destroyed: the thread stops (no hang).
+  SimulatedSensor left(mesh, camera, 11);
+  left.setRenderAhead(true);
+  left.expect(leg);
+}
+
+// A pose the renderer refuses fails the same way with or without the frames rendered ahead.
+TEST(SimulatedSensor, AFrameRefusedAheadIsRefusedWhenTaken) {
+  CameraOptions camera;
+  camera.render_image_size_px = 8;
+  SimulatedSensor ahead(TriangleMesh{}, camera, 3);
+  ahead.setRenderAhead(true);
+  const Pose good = pose(0, 0, 5, 0, 90);
+  Pose bad = good;
+  bad.yaw_rad = std::numeric_limits<double>::infinity();
+  ahead.expect({good, bad, good});
+  DepthFrame f;
+  ASSERT_TRUE(ahead.frameAt(good, 0.0, f));
+  try {
+    ahead.frameAt(bad, 0.0, f);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "render pose.yaw_rad = inf: must be a finite number");
+  }
+  EXPECT_EQ(ahead.framesRendered(), 1u);
+  ASSERT_TRUE(ahead.frameAt(good, 0.0, f));  // and it goes on
+  EXPECT_EQ(ahead.framesRendered(), 2u);
 }
 
 }  // namespace
