@@ -148,7 +148,11 @@ void addSimFlags(CLI::App* sub, SimArgs& a, bool with_method_and_start) {
                   "End when no candidate has U > 0 (mission.stop_on_nonpositive_utility; default: "
                   "always fly to argmax U, paper Eq. 5)");
   }
-  sub->add_option("--threads", a.threads, "Scoring threads (default: all cores)");
+  if (with_method_and_start)  // compare runs each run on one thread (its --jobs)
+    sub->add_option(
+        "--threads", a.threads,
+        "Scoring threads (default: all cores); with more than one, the simulated flight "
+        "also renders its next frames on a second thread (the same frames)");
   sub->add_option("--out", a.out, "Output folder (created; replaced as a whole set at the end: a failure or a kill leaves the previous set)")->required();
 }
 

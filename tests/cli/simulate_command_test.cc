@@ -328,6 +328,18 @@ TEST(CompareCommand, TwoMethodsOneStartWritesTablesAndFigures) {
   }
 }
 
+// compare runs each run on one thread (--jobs of them at once): it has no --threads to ignore.
+TEST(CompareCommand, HasNoThreadsOptionOnlyJobs) {
+  const Outcome r =
+      runVantage("compare --scene gz_house_1 --threads 2 --out " + testing::TempDir() + "/cmp_t");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--threads"), std::string::npos) << r.out;
+  const Outcome help = runVantage("compare --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_EQ(help.out.find("--threads"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--jobs"), std::string::npos) << help.out;
+}
+
 // compare flies MODEL's 1 m/s (the paper's protocol) unless told otherwise; simulate flies the
 // operator default, 5 m/s (docs/model.md 25). Each run's run.yaml says which.
 TEST(CompareCommand, FliesModelsSpeedUnlessTold) {
