@@ -1,5 +1,6 @@
 #include "io/sim_sensor.h"
 
+#include <algorithm>
 #include <system_error>
 
 #include "core/check.h"
@@ -29,6 +30,11 @@ DepthFrame SimulatedSensor::render(const Pose& pose, std::uint64_t n) const {
   return renderer_.render(pose, camera_, camera_.render_image_size_px, splitmix64(seed_ + n));
 }
 
+std::size_t SimulatedSensor::framesAhead() const {
+  const auto px = static_cast<std::size_t>(camera_.render_image_size_px);
+  return std::max<std::size_t>(1, std::min(kFramesAhead, kAheadBytes / (px * px * sizeof(float))));
+}
+
 void SimulatedSensor::setRenderAhead(bool on) {
   if (!on) stopAhead();
   render_ahead_ = on;
@@ -54,12 +60,12 @@ void SimulatedSensor::expect(const std::vector<Pose>& poses) {
   ahead_poses_ = poses;
   ahead_first_n_ = frame_count_;
   try {
-    ahead_thread_ = std::thread([this] {
+    ahead_thread_ = std::thread([this, limit = framesAhead()] {
       try {
         for (std::size_t k = 0; k < ahead_poses_.size(); ++k) {
           {
             std::unique_lock<std::mutex> lock(mutex_);
-            changed_.wait(lock, [&] { return stop_ || ready_.size() < kFramesAhead; });
+            changed_.wait(lock, [&] { return stop_ || ready_.size() < limit; });
             if (stop_) return;
           }
           DepthFrame f = render(ahead_poses_[k], ahead_first_n_ + k);

@@ -29,13 +29,16 @@ class SimulatedSensor : public mission::SensorSource {
   bool frameAt(const Pose& pose, double t_s, DepthFrame& out) override;  // always true
 
   // With render_ahead (setRenderAhead), the expected poses are rendered on a second thread, at
-  // most kFramesAhead before they are taken, while the caller integrates the frames before them.
+  // most framesAhead() before they are taken, while the caller integrates the frames before them.
   // Frame n is a function of its pose and n alone, so the frames are the same as without: a call
   // at another pose than the next expected one (the flight replanned) drops the rest of the
   // expectation and renders at that pose. Off by default (a run that scores on one thread).
   void expect(const std::vector<Pose>& poses) override;
   void setRenderAhead(bool on);
+  // kFramesAhead, fewer when they would hold more than kAheadBytes (2 at 2 040 px, 1 at 4 096).
+  std::size_t framesAhead() const;
   static constexpr std::size_t kFramesAhead = 4;
+  static constexpr std::size_t kAheadBytes = std::size_t{32} << 20;
 
   const DepthRenderer& renderer() const { return renderer_; }
   std::uint64_t framesRendered() const { return frame_count_; }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -242,6 +243,13 @@ TEST(SimulatedSensor, FramesRenderedAheadAreTheFramesRenderedWhenTaken) {
   // Taken ahead: the whole first leg, four of the second, the four of the last expectation.
   EXPECT_EQ(ahead.framesTakenAhead(), 18u);
   EXPECT_EQ(plain.framesTakenAhead(), 0u);
+  // The frames waiting are bounded in memory too.
+  EXPECT_EQ(ahead.framesAhead(), 4u);
+  for (const auto& [px, frames] : {std::pair{256, 4u}, std::pair{2040, 2u}, std::pair{4096, 1u}}) {
+    CameraOptions large = camera;
+    large.render_image_size_px = px;
+    EXPECT_EQ(SimulatedSensor(TriangleMesh{}, large, 1).framesAhead(), frames) << px;
+  }
   // An expectation never taken, then the sensor destroyed: the thread stops (no hang).
   SimulatedSensor left(mesh, camera, 11);
   left.setRenderAhead(true);
