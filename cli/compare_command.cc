@@ -16,6 +16,7 @@
 #include "cli/sim_setup.h"
 #include "cli/simulation_run.h"
 #include "core/error.h"
+#include "core/gain_model.h"
 #include "io/report.h"
 #include "io/report_html.h"
 
@@ -83,6 +84,15 @@ Command addCompareCommand(CLI::App& app) {
                 configs.push_back(c);
               }
             }
+            // The baselines' runs first: they pay nothing for distance and fly three to four times
+            // farther under this protocol (docs/results.md), so the last runs, which leave cores
+            // idle as they end, are the short ones. Each run's result does not depend on the order.
+            std::vector<std::size_t> order(jobs.size());
+            for (std::size_t j = 0; j < jobs.size(); ++j) order[j] = j;
+            std::stable_partition(order.begin(), order.end(), [&](std::size_t j) {
+              return makeGainModel(configs[j].gain, configs[j].camera, configs[j].map)
+                  ->isBaseline();
+            });
             std::vector<io::MethodRuns> results(methods.size());
             for (std::size_t m = 0; m < methods.size(); ++m) {
               results[m].method = methods[m];
@@ -107,8 +117,9 @@ Command addCompareCommand(CLI::App& app) {
             };
             std::exception_ptr failure;
             auto work = [&] {
-              for (std::size_t j; (j = next++) < jobs.size();) {
+              for (std::size_t k; (k = next++) < jobs.size();) {
                 try {
+                  const std::size_t j = order[k];
                   const Job& job = jobs[j];
                   const std::string dir = args->sim.out + "/runs/" + methods[job.method] + "/start_" +
                                           std::to_string(job.start + 1);
