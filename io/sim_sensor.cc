@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <system_error>
+#include <utility>
 
 #include "core/check.h"
 #include "core/error.h"
@@ -54,10 +55,10 @@ void SimulatedSensor::stopAhead() {
   ahead_failure_ = nullptr;
 }
 
-void SimulatedSensor::expect(const std::vector<Pose>& poses) {
+void SimulatedSensor::expect(std::vector<Pose> poses) {
   stopAhead();
   if (!render_ahead_ || poses.empty()) return;
-  ahead_poses_ = poses;
+  ahead_poses_ = std::move(poses);
   ahead_first_n_ = frame_count_;
   try {
     ahead_thread_ = std::thread([this, limit = framesAhead()] {

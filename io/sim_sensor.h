@@ -33,7 +33,7 @@ class SimulatedSensor : public mission::SensorSource {
   // Frame n is a function of its pose and n alone, so the frames are the same as without: a call
   // at another pose than the next expected one (the flight replanned) drops the rest of the
   // expectation and renders at that pose. Off by default (a run that scores on one thread).
-  void expect(const std::vector<Pose>& poses) override;
+  void expect(std::vector<Pose> poses) override;
   void setRenderAhead(bool on);
   // kFramesAhead, fewer when they would hold more than kAheadBytes (2 at 2 040 px, 1 at 4 096).
   std::size_t framesAhead() const;

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <system_error>
 #include <thread>
+#include <utility>
 
 #include "core/check.h"
 #include "core/cost.h"
@@ -237,7 +238,6 @@ struct Explorer::Impl {
     return std::make_unique<MapRouter>(config, geofence_m, grid);
   }
 
-  std::vector<Pose> expected_poses;  // fly()'s, reused
   void integrateAt(const Pose& pose, double t) {
     if (sensor->frameAt(pose, t, frame)) updater.integrate(grid, frame);
   }
@@ -261,9 +261,10 @@ struct Explorer::Impl {
       std::vector<std::int64_t> watch = freeVoxelsNear(grid, path, clearance());
       const auto samples = samplePath(path, config.mission, config.camera.frame_rate_hz, t, axis_xy, pitch_rad);
       if (sensor) {  // the frames of this leg, for a source that can prepare them
-        expected_poses.clear();
-        for (std::size_t k = 1; k < samples.size(); ++k) expected_poses.push_back(samples[k].pose);
-        sensor->expect(expected_poses);
+        std::vector<Pose> poses;
+        poses.reserve(samples.size());
+        for (std::size_t k = 1; k < samples.size(); ++k) poses.push_back(samples[k].pose);
+        sensor->expect(std::move(poses));
       }
       bool rerouted = false;
       for (std::size_t k = 1; k < samples.size(); ++k) {  // sample 0 is where we already are

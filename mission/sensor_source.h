@@ -20,7 +20,7 @@ class SensorSource {
   // changes its plan. A source may prepare them (SimulatedSensor renders them ahead on a second
   // thread); frameAt returns the same frames with or without the hint, at whatever poses it is
   // then called.
-  virtual void expect(const std::vector<Pose>& poses) { (void)poses; }
+  virtual void expect(std::vector<Pose> poses) { (void)poses; }
 };
 
 }  // namespace vantage::mission

@@ -6,15 +6,15 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "tests/cli/run_vantage.h"
 #include <nlohmann/json.hpp>
+#include "tests/cli/replan_test_support.h"
+#include "tests/cli/run_vantage.h"
 
 namespace {
 
@@ -125,11 +125,6 @@ TEST(SimulateCommand, TheObservedSurfaceNeverFallsBelowItsPeak) {
   EXPECT_GT(peak, 0.3);
 }
 
-std::string bytesOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 // Two threads score the candidates and render the flight's frames ahead
 // (SimulatedSensor::setRenderAhead); one does neither: the same mission and the same map.
 TEST(SimulateCommand, SameSeedSameMetricsApartFromTiming) {
@@ -145,9 +140,9 @@ TEST(SimulateCommand, SameSeedSameMetricsApartFromTiming) {
       EXPECT_EQ(ma[i][c], mb[i][c]) << ma[0][c] << " row " << i;
     }
   }
-  const std::string map_a = bytesOf(a + "/map.vmap");
+  const std::string map_a = replan_test::readBytes(a + "/map.vmap");
   EXPECT_GT(map_a.size(), 1000u);
-  EXPECT_TRUE(map_a == bytesOf(b + "/map.vmap"));
+  EXPECT_TRUE(map_a == replan_test::readBytes(b + "/map.vmap"));
 }
 
 TEST(SimulateCommand, ShortTimeLimitReturnsHomeBeforeTheLimit) {
