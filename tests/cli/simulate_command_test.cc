@@ -323,6 +323,28 @@ TEST(CompareCommand, TwoMethodsOneStartWritesTablesAndFigures) {
   }
 }
 
+// README: "a failure or a kill leaves the previous set". A simulate killed mid-mission, with two
+// threads (the flight's frames rendered ahead on the second), leaves the folder's previous run
+// as it was, and the next run into it completes.
+TEST(SimulateCommand, AKillMidFlightLeavesThePreviousSet) {
+  const std::string dir = testing::TempDir() + "/sim_kill";
+  ASSERT_EQ(runVantage("simulate " + kSmall + " --views 2 --out " + dir).code, 0);
+  const std::string summary = replan_test::readBytes(dir + "/summary.json");
+  const std::string metrics = replan_test::readBytes(dir + "/metrics.csv");
+  ASSERT_FALSE(summary.empty());
+  // 128 px at 20 Hz and 40 views: far longer than the 3 s it is given.
+  const Outcome killed = runProgram(
+      "timeout",
+      "-s KILL 3 " + std::string(VANTAGE_BINARY) +
+          " simulate --scene gz_house_1 --size 128 --views 40 --threads 2 -q --out " + dir,
+      "");
+  EXPECT_EQ(killed.code, 137) << killed.out;  // timeout's code for a child it killed
+  EXPECT_EQ(replan_test::readBytes(dir + "/summary.json"), summary);
+  EXPECT_EQ(replan_test::readBytes(dir + "/metrics.csv"), metrics);
+  EXPECT_EQ(runVantage("simulate " + kSmall + " --views 2 --threads 2 --out " + dir).code, 0);
+  EXPECT_EQ(replan_test::readBytes(dir + "/summary.json").empty(), false);
+}
+
 // compare runs each run on one thread (--jobs of them at once): it has no --threads to ignore.
 TEST(CompareCommand, HasNoThreadsOptionOnlyJobs) {
   const Outcome r =
